@@ -45,6 +45,9 @@ def test_thread_is_a_knottable_flex(settled: dict[str, object]) -> None:
     assert model.flex_dim[0] == 1
     assert len(handles.vertex_bodies) >= 81
     assert model.flex_selfcollide[0] != 0  # selfcollide="auto"
+    # Stiff contacts: the default solimp lets a tied knot sink through itself (config docs).
+    np.testing.assert_allclose(model.flex_solimp[0, :3], settled["handles"].config.contact_solimp)
+    assert model.flex_solimp[0, 2] < 0.0004  # width below the thread radius
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_DISCRETE
 
 
@@ -141,6 +144,8 @@ def test_added_at_a_tilted_stitch_on_a_named_tissue() -> None:
         ({"tail_length": 0.2}, r"SutureConfig\.tail_length"),
         ({"weight_fraction": 2.0}, r"SutureConfig\.weight_fraction"),
         ({"name": "a/b"}, r"SutureConfig\.name"),
+        ({"contact_solimp": (0.99, 0.9, 0.001)}, r"SutureConfig\.contact_solimp"),
+        ({"contact_solimp": (0.9, 0.95)}, r"SutureConfig\.contact_solimp"),
     ],
 )
 def test_bad_config_is_rejected(changes: dict[str, object], message: str) -> None:

@@ -76,6 +76,10 @@ class SutureConfig:
             steady stretch under 1 N grows with its square (measured at a 1 ms step: 0.24 % at
             1 ms, 0.9 % at 2 ms, 1.8 % at 3 ms), so it defaults to one timestep.
         contact_timeconst: ``solref`` time constant of thread contacts (s).
+        contact_solimp: ``solimp`` (dmin, dmax, width) of thread contacts. MuJoCo's default
+            (0.9, 0.95, 0.001) lets contacts sink about 1 mm, more than the 0.8 mm thread
+            diameter, so a tied trefoil pulled at 1 N passed through itself and came undone
+            (measured); with these stiff values it held (``tests/test_scoring_security.py``).
         friction: sliding friction of the thread.
         tail_length: free tail from the tissue to the tail end (m).
         bite_width: distance between the two exit points on the tissue surface (m).
@@ -96,6 +100,7 @@ class SutureConfig:
     damping: float = 0.1
     edge_timeconst: float = 0.001
     contact_timeconst: float = 0.002
+    contact_solimp: tuple[float, float, float] = (0.99, 0.999, 0.0001)
     friction: float = 0.3
     tail_length: float = 0.05
     bite_width: float = 0.006
@@ -146,6 +151,12 @@ class SutureConfig:
         if len(self.needle_offset) != 3 or not np.all(np.isfinite(self.needle_offset)):
             raise SurgsimError(
                 f"SutureConfig.needle_offset: expected 3 finite numbers, got {self.needle_offset}"
+            )
+        imp = tuple(self.contact_solimp)
+        if len(imp) != 3 or not 0 < imp[0] <= imp[1] < 1 or not imp[2] > 0:
+            raise SurgsimError(
+                "SutureConfig.contact_solimp: expected (dmin, dmax, width) with "
+                f"0 < dmin <= dmax < 1 and width > 0, got {self.contact_solimp}"
             )
         if not self.name or "/" in self.name:
             raise SurgsimError(
@@ -466,7 +477,8 @@ def add_suture(
     <elasticity young="{cfg.young}" poisson="{cfg.poisson}" damping="{cfg.damping}"/>
     <edge equality="true" solimp="0.999 0.9999 0.0001" solref="{cfg.edge_timeconst} 1"/>
     <contact selfcollide="auto" contype="{ct}" conaffinity="{ca}" condim="3"
-             friction="{cfg.friction}" solref="{cfg.contact_timeconst} 1"/>
+             friction="{cfg.friction}" solref="{cfg.contact_timeconst} 1"
+             solimp="{" ".join(f"{v:g}" for v in cfg.contact_solimp)}"/>
   </flexcomp>
 </worldbody></mujoco>"""
     )
