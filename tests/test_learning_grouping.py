@@ -154,9 +154,11 @@ def test_end_to_end_grouping_correct_and_typical_map_within_1_percent_1_degree(
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="open: with found cuts a member's end is placed to ~0.2 mm (median) and now and "
-    "then mm off; for the near-circular loop (rotation) and the two-legged pick-up edge "
-    "(scale) only the ends fix the map, so the worst members exceed 1 % / 1 degree",
+    reason="open: the data do not fix every map to 1 %/1 deg. For the near-circular loop "
+    "(rotation) and the two-legged pick-up edge (scale) only the ends fix the map; found ends "
+    "lie ~0.2 mm (median) in the plane from the truth, and where a chunk runs within 1 mm of "
+    "the plane (or crosses it) for a few mm, 1-4 mm off. Cut at the true times, the worst on "
+    "8 sets is still 2.0 % / 1.8 deg; the plane normals of single members scatter up to 1 deg",
 )
 def test_end_to_end_every_map_within_1_percent_1_degree(
     end_to_end: tuple[list[bool], list, list],

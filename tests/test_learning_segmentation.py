@@ -110,3 +110,28 @@ def test_segment_between_validates_times() -> None:
     assert seg.start_time == 2.0 and seg.end_time == 4.0
     with pytest.raises(SurgsimError, match="start_time"):
         segment_between(sm, 4.0, 2.0)
+
+
+def test_primitive_planes_from_the_samples_tilt_less_than_the_spline_core() -> None:
+    """Each found primitive's plane (PCA of its recorded samples, ``sample_plane``) against
+    the true plane, on five synthetic demonstrations (seeds 5-9, 30 primitives): within 0.8
+    degrees, median 0.3; the plane of the spline's core tilted one needle-driving stitch by
+    2.1 degrees there (the spline follows the few samples at slow precise parts closely)."""
+    from surgsim.demonstration.synthetic import synthetic_demonstrations
+    from surgsim.learning.segmentation import _core_plane
+
+    cfg = LearningConfig()
+    tilt, core_tilt = [], []
+    for s in synthetic_demonstrations(5, seed=5):
+        for arm, track in s.demonstration.arms.items():
+            for seg in decompose(smooth_track(track, cfg), cfg):
+                truth = s.truth[arm].primitives
+                overlap = [
+                    min(seg.end_time, t.end_time) - max(seg.start_time, t.start_time) for t in truth
+                ]
+                normal = truth[int(np.argmax(overlap))].rotation[:, 2]
+                for out, plane in ((tilt, seg.plane), (core_tilt, _core_plane(seg.points))):
+                    out.append(np.degrees(np.arccos(min(1.0, abs(plane.axes[2] @ normal)))))
+    assert len(tilt) == 30
+    assert max(tilt) < 0.8 and np.median(tilt) < 0.3, tilt
+    assert max(core_tilt) > 1.5, core_tilt
