@@ -171,17 +171,53 @@ def test_end_to_end_every_map_within_1_percent_1_degree(
 
 @pytest.mark.slow
 def test_an_outlying_cut_is_refitted_against_the_group() -> None:
-    """Set 35: one pick-up edge is cut with 4 mm of in-plane chunk before it, and as the
-    group's first member it puts every other member's relative scale 12-14 % off. Moving the
-    ends of members that fit the median curve clearly worse cuts the worst by more than 3x."""
-    from surgsim.learning.accuracy import similarity_errors
+    """Set 35, the first pick-up edge cut with 4 mm more of the chunk before it (decomposition
+    now finds this edge's start within 0.5 mm, so the outlying cut is made by hand): as the
+    group's first member it puts the other members' relative scale 12 % off. Moving the ends
+    of members that fit the median curve clearly worse cuts the worst by more than 3x."""
+    import dataclasses
+
+    from surgsim.learning.learn import _candidates, analyse
 
     sets = synthetic_demonstrations(5, seed=35)
-    demos = [s.demonstration for s in sets]
+    cfg = LearningConfig()
+    cands = [
+        c
+        for d, s in enumerate(sets)
+        for a in analyse(s.demonstration, d, cfg)
+        for c in _candidates(a)
+    ]
+    k = next(i for i, c in enumerate(cands) if (c.demo, c.arm, c.index) == (0, "left", 0))
+    c = cands[k]
+    sm, track = c.smoothed, c.smoothed.track
+    seg = segment_between(sm, float(sm.time_at_u(c.segment.u_start - 4e-3)), c.segment.end_time)
+    inside = (track.t >= seg.start_time) & (track.t <= seg.end_time)
+    cands[k] = dataclasses.replace(
+        c,
+        segment=seg,
+        t=track.t[inside],
+        position=track.position[inside],
+        gripper=track.gripper[inside],
+    )
     worst = {}
-    for ratio in (0.0, LearningConfig().end_refit_ratio):
-        skill = learn(demos, LearningConfig(end_refit_ratio=ratio)).skill
-        ok, errs = similarity_errors(sets, skill)
-        assert ok
-        worst[ratio] = max(e.scale for e in errs if e.label == "pickup")
-    assert worst[0.0] > 0.1 and worst[LearningConfig().end_refit_ratio] < worst[0.0] / 3, worst
+    for ratio in (0.0, cfg.end_refit_ratio):
+        _, placed = group_primitives(cands, dataclasses.replace(cfg, end_refit_ratio=ratio))
+        inst = [_instance(p) for p in placed]
+        truths = [
+            _true_primitive(sets, p.candidate.demo, p.candidate.arm, p.candidate.segment)
+            for p in placed
+        ]
+        ids = [i for i, p in enumerate(placed) if p.group == placed[k].group]
+        assert ids[0] == k and {truths[i].label for i in ids} == {"pickup"}
+        worst[ratio] = max(
+            abs(inst[i].scale / inst[k].scale / (truths[i].scale / truths[k].scale) - 1.0)
+            for i in ids[1:]
+        )
+    assert worst[0.0] > 0.1 and worst[cfg.end_refit_ratio] < worst[0.0] / 3, worst
+
+
+def _true_primitive(sets, demo: int, arm: str, seg):
+    """The true primitive overlapping a segment most in time."""
+    truth = sets[demo].truth[arm].primitives
+    overlap = [min(seg.end_time, t.end_time) - max(seg.start_time, t.start_time) for t in truth]
+    return truth[int(np.argmax(overlap))]

@@ -135,3 +135,42 @@ def test_primitive_planes_from_the_samples_tilt_less_than_the_spline_core() -> N
     assert len(tilt) == 30
     assert max(tilt) < 0.8 and np.median(tilt) < 0.3, tilt
     assert max(core_tilt) > 1.5, core_tilt
+
+
+def _end_errors(seeds: tuple[int, ...]) -> list[float]:
+    """In-plane distances (m) of every found primitive's first and last point from the true
+    ends, on the synthetic demonstrations of ``seeds``."""
+    out = []
+    for seed in seeds:
+        s = synthetic_demonstration(seed)
+        for arm, track in s.demonstration.arms.items():
+            for seg in decompose(smooth_track(track)):
+                truth = s.truth[arm].primitives
+                overlap = [
+                    min(seg.end_time, t.end_time) - max(seg.start_time, t.start_time) for t in truth
+                ]
+                tp = truth[int(np.argmax(overlap))]
+                for xy, world in ((seg.xy[0], tp.start), (seg.xy[-1], tp.end)):
+                    out.append(float(np.linalg.norm(xy - seg.plane.to_plane(world[None])[0])))
+    return out
+
+
+def test_a_chunk_crossing_the_plane_is_not_taken_into_the_primitive(monkeypatch) -> None:
+    """Where the chunk beside a primitive passes through its plane and overshoots by less than
+    the tolerance, the set grown within it takes in millimetres of chunk. On five synthetic
+    demonstrations, six such ends lie over 3 mm off the truth (in the plane) without the
+    crossing check (``_crossing_end``); with it they lie within 0.6 mm, and no other end is
+    more than 0.05 mm worse (a moved end's primitive gets a new plane, so the other end's
+    in-plane point moves a little)."""
+    from surgsim.learning import segmentation
+
+    seeds = (2, 16, 25, 32, 35)
+    checked = _end_errors(seeds)
+    monkeypatch.setattr(segmentation, "_CROSSING_LOBE", np.inf)
+    unchecked = _end_errors(seeds)
+    assert len(checked) == len(unchecked) == 2 * 6 * len(seeds)
+    crossing = [i for i, e in enumerate(unchecked) if e > 3e-3]
+    assert len(crossing) == 6, sorted(unchecked)[-8:]
+    assert max(checked[i] for i in crossing) < 0.6e-3, [checked[i] for i in crossing]
+    others = [i for i in range(len(checked)) if i not in crossing]
+    assert all(checked[i] < unchecked[i] + 5e-5 for i in others)

@@ -39,6 +39,9 @@ _CORE_TRIM = 0.15  # fraction of a grown set's points left out of each end's pla
 _EXIT_RUN = 2  # points in a row beyond the tolerance that mark leaving the plane
 _MERGE_GAP = 8  # points: neighbours closer than this may be one primitive cut in two
 _SAMPLE_REJECT = 2.5  # robust standard deviations beyond which a sample is not in the plane
+_CROSSING_LOBE = 0.25  # fraction of plane_tolerance: a chunk crossing the plane rises this far
+_CROSSING_SPAN = 10e-3  # metres inside an end searched for the crossing chunk
+_CROSSING_STEP = 0.25e-3  # metres between the spline points of that search
 
 
 @dataclass(frozen=True, eq=False)
@@ -282,6 +285,57 @@ def _merge_coplanar(
     return out
 
 
+def _crossing_end(
+    smoothed: SmoothedTrack, plane: Plane, u_end: float, side: int, bound: float, tol: float
+) -> float | None:
+    """Where the primitive really ends, if the chunk beyond ``u_end`` crossed its plane.
+
+    A chunk that arrives at a primitive from one side of its plane may first pass through it,
+    overshoot to the other side by less than ``tol`` and come back (or leave it that way): then
+    the set grown within ``tol`` takes in millimetres of chunk, and for shapes whose map only
+    their ends fix (a near-circular loop, two straight legs) the similarity is off by degrees
+    or percents. Walking inwards from the end, the spline's distance from the plane then
+    changes sign and shows a lobe on the side opposite the departure, of at least
+    ``_CROSSING_LOBE * tol``, that comes back (to a tenth of its height) within
+    ``_CROSSING_SPAN``. The primitive ends on
+    the lobe's inner flank where it has fallen to half its height (the smoothing spline
+    rounds the chunk's steep arrival, so neither its peak nor its foot is the corner).
+
+    Args:
+        smoothed: the arm's spline.
+        plane: the primitive's plane.
+        u_end: the end found within ``tol`` (m along the spline).
+        side: +1 for the primitive's end, -1 for its start.
+        bound: the spline parameter the search outwards may not pass (a neighbour), m.
+        tol: the plane tolerance, m.
+
+    Returns the new end (m along the spline, inside the old one), or None.
+    """
+    beyond = float(np.clip(u_end + side * 2e-3, min(bound, u_end), max(bound, u_end)))
+    departure = float((smoothed.spline(np.array([beyond]))[0] - plane.origin) @ plane.axes[2])
+    if abs(departure) < 0.5 * tol:
+        return None  # the path does not clearly leave the plane there (the track's end)
+    ui = u_end - side * np.arange(0.0, _CROSSING_SPAN + 1e-12, _CROSSING_STEP)
+    d = ((smoothed.spline(ui) - plane.origin) @ plane.axes[2]) * np.sign(departure)
+    other = np.flatnonzero(d < 0)  # on the side opposite the departure
+    if len(other) == 0:
+        return None
+    first = int(other[0])
+    last = first
+    while last + 1 < len(d) and d[last + 1] < 0:
+        last += 1
+    peak = first + int(np.argmin(d[first : last + 1]))
+    height = -float(d[peak])
+    # The lobe comes back once it is within a tenth of its height of the plane again.
+    back = np.flatnonzero(-d[peak:] < 0.1 * height)
+    if height < _CROSSING_LOBE * tol or len(back) == 0:
+        return None  # no lobe, or none that comes back within the span: a tilt, no crossing
+    k = peak
+    while -d[k] > 0.5 * height:
+        k += 1
+    return float(ui[k])
+
+
 def decompose(smoothed: SmoothedTrack, config: LearningConfig | None = None) -> list[Segment]:
     """The primitives of one smoothed arm path, in time order (paper II-C 2)."""
     cfg = LearningConfig() if config is None else config
@@ -325,20 +379,36 @@ def decompose(smoothed: SmoothedTrack, config: LearningConfig | None = None) -> 
         refined.append(_refine(points, a, b, lo, hi, cfg))
     refined = _merge_coplanar(points, refined, seeds, cfg)
     segments = []
-    for a, b in refined:
+    for k, (a, b) in enumerate(refined):
         inside = seed_u[(seed_u >= u[a]) & (seed_u <= u[b])]
         if arc[b] - arc[a] < cfg.min_primitive_length or len(inside) == 0:
             continue  # placing the ends can shrink a set below a primitive: it is chunk
+        u0, u1 = float(u[a]), float(u[b])
         pts = points[a : b + 1]
-        plane = sample_plane(smoothed, float(u[a]), float(u[b]))
+        plane = sample_plane(smoothed, u0, u1)
+        lo_u = float(u[refined[k - 1][1]]) if k > 0 else 0.0
+        hi_u = float(u[refined[k + 1][0]]) if k + 1 < len(refined) else length
+        start = _crossing_end(smoothed, plane, u0, -1, lo_u, cfg.plane_tolerance)
+        end = _crossing_end(smoothed, plane, u1, +1, hi_u, cfg.plane_tolerance)
+        if start is not None or end is not None:
+            v0 = u0 if start is None else start
+            v1 = u1 if end is None else end
+            kept = seed_u[(seed_u >= v0) & (seed_u <= v1)]
+            if v1 - v0 >= max(0.5 * (u1 - u0), cfg.min_primitive_length) and len(kept) > 0:
+                u0, u1, inside = v0, v1, kept
+                a = int(np.clip(np.searchsorted(u, u0), 0, n - 1))
+                b = int(np.clip(np.searchsorted(u, u1) - 1, a, n - 1))
+                count = max(4, int(np.ceil((u1 - u0) / cfg.segment_spacing)) + 1)
+                pts = smoothed.spline(np.linspace(u0, u1, count))
+                plane = sample_plane(smoothed, u0, u1)
         segments.append(
             Segment(
                 start=a,
                 end=b,
-                u_start=float(u[a]),
-                u_end=float(u[b]),
-                start_time=float(smoothed.time_at_u(u[a])),
-                end_time=float(smoothed.time_at_u(u[b])),
+                u_start=u0,
+                u_end=u1,
+                start_time=float(smoothed.time_at_u(u0)),
+                end_time=float(smoothed.time_at_u(u1)),
                 points=pts,
                 plane=plane,
                 xy=plane.to_plane(pts),
