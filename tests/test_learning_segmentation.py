@@ -174,3 +174,19 @@ def test_a_chunk_crossing_the_plane_is_not_taken_into_the_primitive(monkeypatch)
     assert max(checked[i] for i in crossing) < 0.6e-3, [checked[i] for i in crossing]
     others = [i for i in range(len(checked)) if i not in crossing]
     assert all(checked[i] < unchecked[i] + 5e-5 for i in others)
+
+
+def test_ends_settle_where_the_spline_leaves_the_plane(monkeypatch) -> None:
+    """Ends grown up to the 1 mm tolerance take in the chunk's first millimetre; moved in to
+    where the spline is 0.6 mm from the plane (``_settled_end``), the 120 ends of ten synthetic
+    demonstrations lie closer to the truth in the plane: mean 0.19 mm, 95 % within 0.45 mm
+    (ends left where they were grown: mean 0.24 mm, 95 % within 0.67 mm)."""
+    from surgsim.learning import segmentation
+
+    seeds = tuple(range(10))
+    settled = np.array(_end_errors(seeds))
+    monkeypatch.setattr(segmentation, "_END_LEVEL", np.inf)
+    grown = np.array(_end_errors(seeds))
+    assert len(settled) == len(grown) == 120
+    assert settled.mean() < 0.2e-3 and np.percentile(settled, 95) < 0.5e-3
+    assert grown.mean() > 0.22e-3 and np.percentile(grown, 95) > 0.6e-3

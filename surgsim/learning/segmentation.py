@@ -41,7 +41,9 @@ _MERGE_GAP = 8  # points: neighbours closer than this may be one primitive cut i
 _SAMPLE_REJECT = 2.5  # robust standard deviations beyond which a sample is not in the plane
 _CROSSING_LOBE = 0.25  # fraction of plane_tolerance: a chunk crossing the plane rises this far
 _CROSSING_SPAN = 10e-3  # metres inside an end searched for the crossing chunk
-_CROSSING_STEP = 0.25e-3  # metres between the spline points of that search
+_CROSSING_STEP = 0.25e-3  # metres between the spline points of that search (and _settled_end's)
+_END_LEVEL = 0.6  # fraction of plane_tolerance: a primitive ends where the spline rises past it
+_END_SPAN = 4e-3  # metres inside an end searched by _settled_end
 
 
 @dataclass(frozen=True, eq=False)
@@ -336,6 +338,43 @@ def _crossing_end(
     return float(ui[k])
 
 
+def _settled_end(
+    smoothed: SmoothedTrack, plane: Plane, u_end: float, side: int, tol: float
+) -> float | None:
+    """The end moved inwards to where the spline is ``_END_LEVEL * tol`` from the plane.
+
+    Sets are grown up to ``tol`` (1 mm) on a 1 mm raster, so an end takes in the chunk's
+    first millimetre or two where it leaves the plane, and more where it leaves at a shallow
+    angle (1-1.5 mm in the plane at 7 of 480 ends on the synthetic sets). Where the chunk leaves
+    steeply the smoothing spline rounds the corner, which then lies about half way up to the
+    tolerance; 0.6 tol on a 0.25 mm raster (interpolated) placed the ends best, chosen on the
+    8 sets of ``surgsim.learning.accuracy`` and checked on 8 others (seeds 40-79): members
+    within 1 %/1 deg 69 -> 77 % and 62 -> 72 %. Searched up to ``_END_SPAN`` inwards;
+    None if the spline is already within that level at the end, or not within the span.
+    """
+    ui = u_end - side * np.arange(0.0, _END_SPAN + 1e-12, _CROSSING_STEP)
+    d = np.abs((smoothed.spline(ui) - plane.origin) @ plane.axes[2])
+    level = _END_LEVEL * tol
+    below = np.flatnonzero(d <= level)
+    if len(below) == 0 or below[0] == 0:
+        return None
+    k = int(below[0])
+    f = (d[k - 1] - level) / max(float(d[k - 1] - d[k]), 1e-12)
+    return float(ui[k - 1] + (ui[k] - ui[k - 1]) * f)
+
+
+def _place_end(
+    smoothed: SmoothedTrack, plane: Plane, u_end: float, side: int, bound: float, tol: float
+) -> float:
+    """An end grown within ``tol`` placed again: out of a chunk crossing the plane
+    (``_crossing_end``), then down to ``_END_LEVEL`` (``_settled_end``). Metres along the
+    spline; ``side`` +1 for the primitive's end, -1 for its start; ``bound``: a neighbour."""
+    crossed = _crossing_end(smoothed, plane, u_end, side, bound, tol)
+    here = u_end if crossed is None else crossed
+    settled = _settled_end(smoothed, plane, here, side, tol)
+    return here if settled is None else settled
+
+
 def decompose(smoothed: SmoothedTrack, config: LearningConfig | None = None) -> list[Segment]:
     """The primitives of one smoothed arm path, in time order (paper II-C 2)."""
     cfg = LearningConfig() if config is None else config
@@ -388,11 +427,9 @@ def decompose(smoothed: SmoothedTrack, config: LearningConfig | None = None) -> 
         plane = sample_plane(smoothed, u0, u1)
         lo_u = float(u[refined[k - 1][1]]) if k > 0 else 0.0
         hi_u = float(u[refined[k + 1][0]]) if k + 1 < len(refined) else length
-        start = _crossing_end(smoothed, plane, u0, -1, lo_u, cfg.plane_tolerance)
-        end = _crossing_end(smoothed, plane, u1, +1, hi_u, cfg.plane_tolerance)
-        if start is not None or end is not None:
-            v0 = u0 if start is None else start
-            v1 = u1 if end is None else end
+        v0 = _place_end(smoothed, plane, u0, -1, lo_u, cfg.plane_tolerance)
+        v1 = _place_end(smoothed, plane, u1, +1, hi_u, cfg.plane_tolerance)
+        if (v0, v1) != (u0, u1):
             kept = seed_u[(seed_u >= v0) & (seed_u <= v1)]
             if v1 - v0 >= max(0.5 * (u1 - u0), cfg.min_primitive_length) and len(kept) > 0:
                 u0, u1, inside = v0, v1, kept
