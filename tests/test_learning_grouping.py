@@ -136,8 +136,8 @@ def test_end_to_end_grouping_correct_and_typical_map_within_1_percent_1_degree(
 ) -> None:
     """Found cuts, five 5-demonstration sets: grouping is 100 % correct in every set; the
     median member's scale and rotation (in plane and 3D) relative to its group's first member
-    are within 1 % and 1 degree of the truth, and most members are; against the group's
-    gauge, three in four members' own maps are."""
+    are within 1 % and 1 degree of the truth, and three in four members are; against the group's
+    gauge, 85 % of the members' own maps are."""
     correct, errors, own = end_to_end
     assert all(correct), correct
     assert len(errors) == 5 * 27
@@ -146,9 +146,9 @@ def test_end_to_end_grouping_correct_and_typical_map_within_1_percent_1_degree(
     full = np.degrees([e.full for e in errors])
     assert np.median(scale) < 0.01
     assert np.median(in_plane) < 1.0 and np.median(full) < 1.0
-    assert np.mean((scale < 0.01) & (in_plane < 1.0)) > 0.6
+    assert np.mean((scale < 0.01) & (in_plane < 1.0)) > 0.75
     assert len(own) == 5 * 30
-    assert np.mean([e.scale < 0.01 and e.full < np.deg2rad(1.0) for e in own]) > 0.75
+    assert np.mean([e.scale < 0.01 and e.full < np.deg2rad(1.0) for e in own]) > 0.85
 
 
 @pytest.mark.slow

@@ -18,7 +18,9 @@ and for shapes whose map is fixed by their ends only (the rotation of a near-cir
 the scale of an edge of two straight legs) that moves the similarity by percents or degrees.
 The move with the least error, plus a small price on moving (which decides in the flat
 valleys where a longer leg and a larger scale fit alike), is kept if it cuts the member's
-error below ``end_refit_ratio`` of what it was. The curve is merged again and every member
+error below ``end_refit_ratio`` of what it was; then, of the moves that fit about as well,
+the smallest (a higher price): in such a valley the member's own cut decides what the shape
+cannot, instead of the noise along the valley. The curve is merged again and every member
 mapped onto it once more. The primitive's boundaries and times are not changed: the refit
 only decides its map.
 
@@ -43,6 +45,12 @@ __all__ = ["Candidate", "GroupedPrimitive", "group_primitives"]
 
 _REFIT_SPACING = 0.25e-3  # metres: the path is sampled this finely when its ends move
 _MOVE_PRICE = 0.02  # RMS error (m) a member's end may cost per metre it moves in _refit_ends
+# Once a refit is found to fit clearly better, its moves are chosen again with a higher price,
+# and kept if they fit within _SETTLE_SLACK times the error of the best moves: of the moves
+# that fit about as well, the smallest. Chosen on the 8 accuracy sets (members within 1 %/1 deg
+# 77 -> 81 %) and checked on 8 others (seeds 40-79: 71 -> 74 %).
+_SETTLE_PRICE = 0.1
+_SETTLE_SLACK = 1.25
 _OUTLIER = 1.5  # a member fitting its group this many times worse than the median is refitted
 _REFIT_REACH = 2.0  # an outlying member's ends move by up to this many end_tolerance
 
@@ -151,8 +159,9 @@ def _refit_ends(
     moved along the member's own smoothed path by up to twice ``end_tolerance`` (grid search,
     1 mm then 0.25 mm steps), minimising the squared congruent-point RMS error plus a price on
     the moves; the ends are kept unless the error falls below ``end_refit_ratio`` of what it
-    was. Returns the new congruent points (n, 2) (in the segment's plane, not mirrored) and
-    map, or None.
+    was. The moves are then chosen again with the higher ``_SETTLE_PRICE`` (the smallest of
+    those that fit within ``_SETTLE_SLACK`` of that error). Returns the new congruent points
+    (n, 2) (in the segment's plane, not mirrored) and map, or None.
     """
     sm, seg = cand.smoothed, cand.segment
     if sm is None or cfg.end_refit_ratio <= 0 or cfg.end_tolerance <= 0:
@@ -175,33 +184,45 @@ def _refit_ends(
         t = s0[:, None] + (s1 - s0)[:, None] * frac[None]
         return np.stack([np.interp(t, arc, xy_[:, 0]), np.interp(t, arc, xy_[:, 1])], axis=-1)
 
-    def cost(ab: np.ndarray) -> np.ndarray:
+    def squared_errors(ab: np.ndarray) -> np.ndarray:
+        """Squared congruent-point RMS error (K,) of the sub-paths with end moves ab (K, 2)
+        against the group curve; inf where they leave the sampled path or get too short."""
         lo, hi = seg.u_start + ab[:, 0], seg.u_end + ab[:, 1]
         inside = (lo >= u[0] - 1e-12) & (hi <= u[-1] + 1e-12) & (hi - lo >= shortest)
-        err = _procrustes_errors(points(ab, xy_m), path)
-        # Squared error plus a price on moving the ends: where moves and a different map fit
-        # equally well (a valley: rotating a loop and sliding both ends along it), the
-        # smallest move wins, so the member's own cut decides what the shape cannot.
-        total = err**2 + (_MOVE_PRICE * ab[:, 0]) ** 2 + (_MOVE_PRICE * ab[:, 1]) ** 2
-        return np.where(inside, total, np.inf)
+        return np.where(inside, _procrustes_errors(points(ab, xy_m), path) ** 2, np.inf)
 
-    # Every pair of end moves on a 1 mm grid, then on a 0.25 mm grid about the best (the
-    # cost has long valleys, in which a search one end at a time stops early).
-    best_ab, best = np.zeros(2), float(cost(np.zeros((1, 2)))[0])
-    for step, span in ((1e-3, reach), (0.25e-3, 1e-3)):
-        offs = np.arange(-span, span + 1e-12, step)
-        grid = best_ab + np.stack(np.meshgrid(offs, offs, indexing="ij"), axis=-1).reshape(-1, 2)
+    coarse_offsets = np.arange(-reach, reach + 1e-12, 1e-3)
+    coarse = np.stack(np.meshgrid(coarse_offsets, coarse_offsets, indexing="ij"), axis=-1)
+    coarse = coarse.reshape(-1, 2)
+    coarse_errors = squared_errors(coarse)
+
+    def search(price: float) -> np.ndarray:
+        """The end moves (2,) minimising the squared error plus ``price``^2 |moves|^2: every
+        pair on a 1 mm grid, then on a 0.25 mm grid about the best (the cost has long valleys,
+        in which a search one end at a time stops early). Where moves and a different map fit
+        equally well (a valley: rotating a loop and sliding both ends along it), the price
+        makes the smallest move win, so the member's own cut decides what the shape cannot."""
+        best = coarse[int(np.argmin(coarse_errors + price**2 * np.sum(coarse**2, axis=1)))]
+        offs = np.arange(-1e-3, 1e-3 + 1e-12, 0.25e-3)
+        grid = best + np.stack(np.meshgrid(offs, offs, indexing="ij"), axis=-1).reshape(-1, 2)
         grid = grid[np.all(np.abs(grid) <= reach + 1e-12, axis=1)]
-        costs = cost(grid)
-        k = int(np.argmin(costs))
-        if costs[k] < best:
-            best, best_ab = float(costs[k]), grid[k]
-    if not np.isfinite(best):
+        costs = squared_errors(grid) + price**2 * np.sum(grid**2, axis=1)
+        return grid[int(np.argmin(costs))]
+
+    if not np.isfinite(coarse_errors).any():
         return None
-    own = points(best_ab[None], xy)[0]
+    own = points(search(_MOVE_PRICE)[None], xy)[0]
     sim = match(own, path)
     if sim.error >= cfg.end_refit_ratio * current.error:
         return None
+    # The member fits clearly better with moved ends; which moves, is decided again with the
+    # price _SETTLE_PRICE, 5x higher: the smallest moves that fit about as well (within
+    # _SETTLE_SLACK of the error), so that in the valley of a near-circular loop, where both
+    # ends slide along it together and rotate its map, its own cut decides, not the noise.
+    settled = points(search(_SETTLE_PRICE)[None], xy)[0]
+    settled_sim = match(settled, path)
+    if settled_sim.error <= _SETTLE_SLACK * sim.error:
+        return settled, settled_sim
     return own, sim
 
 
