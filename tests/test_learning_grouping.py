@@ -154,11 +154,11 @@ def test_end_to_end_grouping_correct_and_typical_map_within_1_percent_1_degree(
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="open: the data do not fix every map to 1 %/1 deg. For the near-circular loop "
-    "(rotation) and the two-legged pick-up edge (scale) only the ends fix the map; found ends "
-    "lie ~0.2 mm (median) in the plane from the truth, and where a chunk runs within 1 mm of "
-    "the plane (or crosses it) for a few mm, 1-4 mm off. Cut at the true times, the worst on "
-    "8 sets is still 2.0 % / 1.8 deg; the plane normals of single members scatter up to 1 deg",
+    reason="open: worst member 2.3 % / 3.1 deg on these sets (median 0.31 % / 0.45 deg, 84 % "
+    "within). Only the ends fix a near-circular loop's rotation and a two-legged pick-up "
+    "edge's scale; found ends lie 0.15 mm (median) from the truth in the plane, ~1 mm where the "
+    "chunk leaves the plane at a shallow angle. Cut at the true times the worst on 8 sets is "
+    "still 1.5 % / 1.5 deg (tremor), and single members' plane normals scatter up to 1 deg",
 )
 def test_end_to_end_every_map_within_1_percent_1_degree(
     end_to_end: tuple[list[bool], list, list],
