@@ -174,6 +174,14 @@ def test_a_chunk_crossing_the_plane_is_not_taken_into_the_primitive(monkeypatch)
     assert max(checked[i] for i in crossing) < 0.6e-3, [checked[i] for i in crossing]
     others = [i for i in range(len(checked)) if i not in crossing]
     assert all(checked[i] < unchecked[i] + 5e-5 for i in others)
+    # Where a primitive bends gently off its plane near its end (a lobe of its own, no steep
+    # chunk flank) nothing moves: these five demonstrations had ends cut 1.4-10.8 mm short
+    # by a check without the flank's slope.
+    gentle = (37, 44, 47, 67, 68)
+    unchecked = _end_errors(gentle)
+    monkeypatch.undo()
+    checked = _end_errors(gentle)
+    assert all(c < u + 5e-5 for c, u in zip(checked, unchecked, strict=True))
 
 
 def test_ends_settle_where_the_spline_leaves_the_plane(monkeypatch) -> None:

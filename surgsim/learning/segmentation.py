@@ -41,6 +41,7 @@ _MERGE_GAP = 8  # points: neighbours closer than this may be one primitive cut i
 _SAMPLE_REJECT = 2.5  # robust standard deviations beyond which a sample is not in the plane
 _CROSSING_LOBE = 0.25  # fraction of plane_tolerance: a chunk crossing the plane rises this far
 _CROSSING_SPAN = 15e-3  # metres inside an end searched for the crossing chunk
+_CROSSING_SLOPE = 0.2  # the chunk's flank of such a lobe rises at least this steeply (m/m)
 _CROSSING_STEP = 0.25e-3  # metres between the spline points of that search (and _settled_end's)
 _END_LEVEL = 0.6  # fraction of plane_tolerance: a primitive ends where the spline rises past it
 _END_SPAN = 4e-3  # metres inside an end searched by _settled_end
@@ -332,6 +333,12 @@ def _crossing_end(
     back = np.flatnonzero(-d[peak:] < 0.1 * height)
     if height < _CROSSING_LOBE * tol or len(back) == 0:
         return None  # no lobe, or none that comes back within the span: a tilt, no crossing
+    # The chunk arrives steeply, and even smoothed its flank towards the primitive rises by
+    # more than _CROSSING_SLOPE per unit of path; a primitive bending gently off its plane near
+    # its end (a lobe all its own) does not.
+    flank = np.abs(np.diff(d[peak : peak + int(back[0]) + 1])) / _CROSSING_STEP
+    if len(flank) == 0 or flank.max() < _CROSSING_SLOPE:
+        return None
     k = peak
     while -d[k] > 0.5 * height:
         k += 1
