@@ -65,3 +65,21 @@ def test_record_refuses_a_file_as_out_without_traceback(tmp_path: Path) -> None:
     )
     assert proc.returncode == 2
     assert "not a folder" in proc.stderr and "Traceback" not in proc.stderr
+
+
+@pytest.mark.slow
+def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "light"
+    args = ["record", "--scene", "light", "--episodes", "1", "--out", str(out)]
+    extra = ["--throws", "half", "--speed", "2", "--no-pull-test", "--no-progress", "--json"]
+    assert main([*args, *extra]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    episode = summary["per_episode"][0]
+    assert episode["scene"] == "light" and episode["target"] == "half knot"
+    assert episode["held"] is None and summary["successes"] == 0  # no pull test, no success
+    assert episode["knot_type"] != "unstable"
+    demo = load_demonstration(out / "episode_0000.npz")
+    assert set(demo.arms) == {"left", "right"}
+    assert demo.arms["left"].t[-1] == pytest.approx(episode["sim_seconds"])

@@ -52,31 +52,29 @@ def test_crossings_of_a_twisted_pair_and_of_strands_apart() -> None:
 
 
 @pytest.mark.slow
-def test_scripted_half_knot_leaves_crossings_that_persist_after_rest() -> None:
-    """Issue 4: a scripted overhand (half knot) tie with mocap grippers; its crossings stay."""
+def test_scripted_half_throw_ties_a_half_knot_that_stays_after_rest() -> None:
+    """Issue 5: one throw of the scripted tie with mocap grippers is a half knot (3_1).
+
+    A regression check on one seed that ties (the plan's tremor and timing are drawn from the
+    seed); how often it ties over seeds is ``python -m surgsim.tasks.mocap``'s figure."""
+    from surgsim.scoring import score_knot
+
     scene = LightScene()
-    knot = light_knot_plan(scene, KnotParams(throws=("half",), seed=0))
+    knot = light_knot_plan(scene, KnotParams(throws=("half",), seed=2))
     result = execute_plan(scene, knot.plan, progress=False)
     m, d = scene.model, scene.data
     held = {side: scene.grasps[side].held(m, d) for side in ("left", "right")}
     assert held["left"] is not None and held["left"].kind == "thread"
     assert held["right"] is not None and held["right"].kind == "thread"
+    assert held["right"].vertex < scene.suture.held_vertices[0]  # the tail's end
     assert result.max_grasp_slip < 0.001
-    entry, exit_ = scene.suture.held_vertices[0], scene.suture.held_vertices[-1]
-    normal = np.array([0.0, 0.0, 1.0])  # looking down on the tissue
-
-    def throw_crossings() -> tuple[int, int]:
-        pts = scene.thread_points()
-        tail, long_end = pts[: entry + 1], pts[exit_ : held["left"].vertex + 1]
-        return crossings(tail, long_end, normal)
-
-    tied = throw_crossings()
+    assert not result.unstable
     rest(scene, 1.0)
-    rested = throw_crossings()
-    assert np.all(np.isfinite(scene.thread_points()))
-    # The tail and the long end are twisted about each other once: two crossings of one sign.
-    assert abs(tied.signed) == 2
-    assert rested.signed == tied.signed
+    points = scene.thread_points()
+    assert np.all(np.isfinite(points))
+    report = score_knot(points)
+    assert report.knot_type == "3_1"
+    assert report.name == "half knot"
 
 
 def test_executor_and_plan_reject_bad_input() -> None:

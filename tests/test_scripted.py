@@ -41,7 +41,7 @@ def test_plan_is_plain_arrays_at_the_robot_rate() -> None:
     assert left.gripper[0] == 1.0
     assert right.gripper[0] == 0.0
     names = [p.name for p in knot.phases]
-    for phase in ("throw0/wind", "throw0/grasp", "throw0/pull_through", "throw1/tighten"):
+    for phase in ("tail/close", "throw0/wind", "throw0/pull", "throw1/lay", "throw1/tighten"):
         assert phase in names
     assert knot.duration == pytest.approx(knot.phases[-1].end, abs=1 / 150.0)
 
@@ -70,23 +70,51 @@ def test_dwells_at_precise_points_and_speed_scales_time() -> None:
     dwells = [p for p in knot.phases if "dwell" in p.name]
     assert len(dwells) >= 6
     for p in dwells:
-        assert 0.1 - 1e-9 <= p.end - p.start <= 0.3 + 1e-9
+        # At least 0.25 s: learning takes a stay of over 0.2 s as a significant point.
+        assert 0.25 * 0.85 - 1e-9 <= p.end - p.start <= 0.35 + 1e-9
     slow, fast = _plan(speed=1.0, dwell=(0.0, 0.0)), _plan(speed=2.0, dwell=(0.0, 0.0))
     assert fast.duration == pytest.approx(slow.duration / 2, rel=0.05)
 
 
-def test_second_throw_winds_the_other_way() -> None:
+def test_the_right_hand_winds_the_tail_about_the_long_end_and_the_throws_mirror() -> None:
     knot = _plan(tremor=0.0)
-    left = knot.plan.arms["left"]
+    right, left = knot.plan.arms["right"], knot.plan.arms["left"]
     turns = []
     for k in (0, 1):
         phase = next(p for p in knot.phases if p.name == f"throw{k}/wind")
-        sel = (left.t >= phase.start) & (left.t <= phase.end)
-        rel = left.position[sel] - left.position[sel].mean(axis=0)
-        angle = np.unwrap(np.arctan2(rel[:, 2], rel[:, 1]))  # the wind is about the x axis
+        sel = (right.t >= phase.start) & (right.t <= phase.end)
+        # The long end is held still and taut while the right tip circles it: its axis runs
+        # from the stitch to the left tip; the turns are counted about that axis.
+        hold = left.position[sel]
+        assert np.ptp(hold, axis=0).max() < 1e-9
+        u = (hold[0] - np.array([0.0, 0.0, 1.0])) / np.linalg.norm(hold[0] - [0.0, 0.0, 1.0])
+        e1 = np.cross(u, [0.0, 0.0, 1.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(u, e1)
+        rel = right.position[sel] - right.position[sel].mean(axis=0)
+        angle = np.unwrap(np.arctan2(rel @ e2, rel @ e1))
         turns.append((angle[-1] - angle[0]) / (2 * np.pi))
-    assert abs(turns[0]) == pytest.approx(1.0, abs=0.25)  # about the samples' mean, not the centre
+        # The tip stays within a few millimetres of the held long end while it circles it.
+        assert np.linalg.norm(rel, axis=1).max() < 0.008
+    assert abs(turns[0]) == pytest.approx(1.0, abs=0.1)
+    assert abs(turns[1]) == pytest.approx(1.0, abs=0.1)
+    # The second throw is the first's mirror image: the long end is held on the other side
+    # and the turn about the (mirrored) axis has the other sense in the world.
+    holds = [
+        left.position[(left.t >= p.start) & (left.t <= p.end)][0]
+        for p in knot.phases
+        if p.name.endswith("/wind")
+    ]
+    assert holds[0][0] > 1e-3 and holds[1][0] < -1e-3
     assert turns[0] * turns[1] < 0
+
+
+def test_a_surgeons_throw_winds_twice() -> None:
+    knot = _plan(tremor=0.0, throws=("surgeon", "half"))
+    one, two = (
+        next(p for p in k.phases if p.name == "throw0/wind") for k in (_plan(tremor=0.0), knot)
+    )
+    assert two.end - two.start == pytest.approx(2 * (one.end - one.start), rel=0.35)
 
 
 @pytest.mark.parametrize(

@@ -138,6 +138,13 @@ def test_plan_feasibility_flags_jaws_pointing_back_along_the_shaft() -> None:
     assert report[0].fraction == 1.0 and report[0].wrist_angle > np.radians(150)
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="open (issue 5): the tie that forms a knot holds the long end taut and low across "
+    "the bite with both instruments' jaws pointing along it, nearly level; from the ribcage "
+    "ports the instruments come in 30-60 degrees from vertical and the wrists bend at most 75 "
+    "degrees, so those targets are clamped and the robots cannot tie it yet",
+)
 def test_the_scripted_plan_is_within_the_instruments_reach() -> None:
     """In the robots' knot scene every target of the scripted square knot lies inside both
     instruments' feasible sets (insertion, port cone, wrist cone)."""

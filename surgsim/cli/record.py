@@ -1,6 +1,7 @@
 """``surgsim record``: scripted knots on the robots, saved as demonstrations.
 
-Episode ``k`` ties the scripted square knot (``surgsim.tasks.robot``) with seed ``seed + k``:
+Episode ``k`` ties the scripted square knot (``surgsim.tasks.robot``; with ``--scene light``
+the light scene's mocap grippers, ``surgsim.tasks.mocap.tie_light_knot``) with seed ``seed + k``:
 the tissue pose (stitch position and orientation) is drawn from that seed within the
 workspace, and so is the plan's human-like variation. Each episode's executed tool-tip tracks
 are written to ``OUT/episode_<seed+k>.npz`` (``surgsim.demonstration`` format), and a summary
@@ -36,6 +37,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--no-pull-test", action="store_true", help="skip the security pull test (faster)"
+    )
+    parser.add_argument(
+        "--scene",
+        choices=("robots", "light"),
+        default="robots",
+        help="robots: the full scene through the trocar-constrained controller (default); "
+        "light: the tissue pad and two mocap grippers, where the scripted knot ties today",
     )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -75,6 +83,9 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from surgsim.demonstration import save_demonstration
+
+    if args.scene == "light":
+        return _run_light(args, out, seeds, throws)
     from surgsim.tasks.robot import RobotKnotConfig, episode_config, tie_knot
 
     base = RobotKnotConfig()
@@ -122,6 +133,50 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tuple) -> int:
+    """``--scene light``: the scripted knot with the light scene's mocap grippers."""
+    from tqdm import tqdm
+
+    from surgsim.demonstration import save_demonstration
+    from surgsim.tasks.mocap import tie_light_knot
+    from surgsim.tasks.scripted import KnotParams
+
+    params = KnotParams(throws=throws, speed=args.speed)
+    out.mkdir(parents=True, exist_ok=True)
+    log = sys.stderr if args.json else sys.stdout
+    episodes = []
+    bar = tqdm(seeds, desc="record", unit="episode", disable=True if args.no_progress else None)
+    for seed in bar:
+        result = tie_light_knot(seed, params, pull_test=not args.no_pull_test, progress=False)
+        path = save_demonstration(result.demonstration, episode_path(out, seed), force=args.force)
+        entry = {
+            "seed": seed,
+            "file": str(path),
+            "scene": "light",
+            "tissue_pos": list(result.stitch_pos),
+            "tissue_quat": list(result.stitch_quat),
+            **result.summary(),
+        }
+        episodes.append(entry)
+        bar.set_postfix(knot=result.knot_name, held=result.held)
+        unstable = ", UNSTABLE" if entry["unstable"] else ""
+        print(
+            f"episode {seed}: {entry['knot_name']} ({entry['knot_type']}), held {entry['held']}, "
+            f"slip {_mm(entry['slip_mm'])}{unstable}, {entry['wall_seconds']:.0f} s -> {path}",
+            file=log,
+        )
+    summary = _summary(episodes)
+    (out / "record.json").write_text(json.dumps(summary, indent=1) + "\n")
+    print(
+        f"{summary['successes']}/{summary['episodes']} episodes tied the target knot and held; "
+        f"summary in {out / 'record.json'}",
+        file=log,
+    )
+    if args.json:
+        print(json.dumps(summary, indent=1))
+    return 0
+
+
 def _mm(value: float | None) -> str:
     return "n/a" if value is None else f"{value:.2f} mm"
 
@@ -130,7 +185,7 @@ def _summary(episodes: list[dict]) -> dict:
     """Counts and the trocar figures over every episode, and the episodes themselves."""
     import numpy as np
 
-    stable = [e for e in episodes if e["trocar_error_rms_mm"] is not None]
+    stable = [e for e in episodes if e.get("trocar_error_rms_mm") is not None]
     rms = [v for e in stable for v in e["trocar_error_rms_mm"].values()]
     peak = [v for e in stable for v in e["trocar_error_max_mm"].values()]
     names: dict[str, int] = {}

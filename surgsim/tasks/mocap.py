@@ -20,7 +20,16 @@ from surgsim.errors import SurgsimError
 from surgsim.sim.light import SIDES, LightConfig, LightScene
 from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot
 
-__all__ = ["Crossings", "ExecutionResult", "crossings", "execute_plan", "light_knot_plan", "rest"]
+__all__ = [
+    "Crossings",
+    "ExecutionResult",
+    "LightKnotResult",
+    "crossings",
+    "execute_plan",
+    "light_knot_plan",
+    "rest",
+    "tie_light_knot",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -145,7 +154,7 @@ def light_knot_plan(
     scene: LightScene,
     params: KnotParams | None = None,
     *,
-    strand_offset: float = 0.055,
+    strand_offset: float = 0.050,
     tail_offset: float = 0.0015,
 ) -> ScriptedKnot:
     """The scripted knot for ``scene`` from its start state (call right after ``reset``).
@@ -241,8 +250,11 @@ def _varied_config(seed: int, vary: bool) -> LightConfig:
     )
 
 
-def run_seeds(throws: tuple[str, ...], seeds: int, vary: bool = True) -> list[dict[str, object]]:
-    """Tie the scripted knot in the light scene for seeds ``0 .. seeds-1``; one report each.
+def run_seeds(
+    throws: tuple[str, ...], seeds: int, vary: bool = True, first: int = 0
+) -> list[dict[str, object]]:
+    """Tie the scripted knot in the light scene for seeds ``first .. first+seeds-1``; one
+    report each.
 
     Each report has the seed, the knot type read by ``surgsim.scoring.score_knot`` after 1 s of
     rest, the signed crossings of tail and long end seen along the tissue normal at the end of
@@ -251,7 +263,7 @@ def run_seeds(throws: tuple[str, ...], seeds: int, vary: bool = True) -> list[di
     from surgsim.scoring import score_knot
 
     out = []
-    for seed in range(seeds):
+    for seed in range(first, first + seeds):
         scene = LightScene(_varied_config(seed, vary))
         knot = light_knot_plan(scene, KnotParams(throws=throws, seed=seed))
         result = execute_plan(scene, knot.plan, progress=False)
@@ -284,19 +296,142 @@ def run_seeds(throws: tuple[str, ...], seeds: int, vary: bool = True) -> list[di
     return out
 
 
+@dataclass(frozen=True, eq=False)
+class LightKnotResult:
+    """One scripted tie in the light scene, scored.
+
+    Attributes:
+        demonstration: the plan the grippers followed (commanded tool-tip targets at 150 Hz;
+            the mocap-driven grippers follow them within a few millimetres).
+        execution: counts, timing, grasp log and the worst slip and stretch.
+        knot_type, knot_name: the knot read after the jaws opened and the thread settled.
+        target: the name of the knot the throws make.
+        held: the pull test's verdict (``None`` when it was not run).
+        slip_mm: the knot's slip in the pull test (mm), ``None`` when not run or no knot.
+        stitch_pos, stitch_quat: the episode's tissue pose.
+    """
+
+    demonstration: Demonstration
+    execution: ExecutionResult
+    knot_type: str
+    knot_name: str
+    target: str
+    held: bool | None
+    slip_mm: float | None
+    stitch_pos: tuple[float, float, float]
+    stitch_quat: tuple[float, float, float, float]
+
+    @property
+    def success(self) -> bool:
+        """The knot is the target and held the pull."""
+        return self.knot_name == self.target and bool(self.held)
+
+    def summary(self) -> dict[str, object]:
+        """JSON-serialisable figures of the run."""
+        ex = self.execution
+        return {
+            "knot_type": self.knot_type,
+            "knot_name": self.knot_name,
+            "target": self.target,
+            "held": self.held,
+            "success": self.success,
+            "slip_mm": self.slip_mm,
+            "unstable": ex.unstable,
+            "max_stretch": ex.max_stretch,
+            "sim_seconds": float(self.demonstration.arms["left"].t[-1]),
+            "wall_seconds": ex.wall_s,
+            "steps_per_second": ex.steps_per_second,
+        }
+
+
+_TARGETS = {("half",): "half knot", ("half", "half"): "square", ("surgeon", "half"): "surgeon's"}
+
+
+def tie_light_knot(
+    seed: int,
+    params: KnotParams | None = None,
+    *,
+    vary: bool = True,
+    pull_test: bool = True,
+    progress: bool | None = None,
+) -> LightKnotResult:
+    """Tie the scripted knot in the light scene of episode ``seed`` and score it.
+
+    The tissue pose is drawn from ``seed`` (yaw +-25 deg, position +-5 mm) unless ``vary`` is
+    false, and so is the plan's variation. After the plan the jaws open, the thread settles
+    for 1 s, the knot is read (:func:`surgsim.scoring.score_knot`) and, with ``pull_test``, its
+    ends are pulled apart at 1 N (:func:`surgsim.scoring.score_suture`).
+    """
+    import dataclasses
+
+    from surgsim.scoring import SecurityConfig, score_suture
+
+    base = dataclasses.replace(params or KnotParams(), seed=seed)
+    scene = LightScene(_varied_config(seed, vary))
+    knot = light_knot_plan(scene, base)
+    result = execute_plan(scene, knot.plan, progress=progress)
+    m, d = scene.model, scene.data
+    if not result.unstable:
+        for side in SIDES:  # open the jaws where they are: no grasp takes the pull
+            mocap = m.body(f"{side}/target").mocapid[0]
+            scene.set_gripper(side, d.mocap_pos[mocap].copy(), d.mocap_quat[mocap].copy(), 1.0)
+        rest(scene, 1.0)
+    finite = bool(np.all(np.isfinite(scene.thread_points())))
+    if result.unstable or not finite:
+        knot_type, name, held, slip = "unstable", "unstable", False if pull_test else None, None
+    else:
+        score = score_suture(m, d, scene.suture, security=SecurityConfig() if pull_test else None)
+        knot_type, name = score.knot.knot_type, score.knot.name
+        sec = score.security
+        held = None if sec is None else bool(sec.held)
+        slip = None if sec is None or not np.isfinite(sec.slip) else 1e3 * float(sec.slip)
+    cfg = scene.config
+    return LightKnotResult(
+        demonstration=knot.plan,
+        execution=result,
+        knot_type=knot_type,
+        knot_name=name,
+        target=_TARGETS.get(tuple(base.throws), "other"),
+        held=held,
+        slip_mm=slip,
+        stitch_pos=tuple(float(v) for v in cfg.stitch_pos),
+        stitch_quat=tuple(float(v) for v in cfg.stitch_quat),
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
-    """``python -m surgsim.tasks.mocap --throws half,half --seeds 5``: JSON reports per seed."""
+    """``python -m surgsim.tasks.mocap --throws half,half --seeds 20``: tie the scripted knot
+    in the light scene of each seed, print one JSON line per episode and the totals."""
     import argparse
     import json
 
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--throws", default="half,half", help="comma-separated throw kinds")
-    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--seeds", type=int, default=5, help="how many episodes")
+    parser.add_argument("--first", type=int, default=0, help="first seed")
     parser.add_argument("--fixed", action="store_true", help="do not vary the stitch pose")
+    parser.add_argument("--no-pull-test", action="store_true", help="skip the 1 N pull test")
     args = parser.parse_args(argv)
     throws = tuple(t for t in args.throws.split(",") if t)
-    KnotParams(throws=throws)  # validates
-    print(json.dumps(run_seeds(throws, args.seeds, vary=not args.fixed), indent=1))
+    params = KnotParams(throws=throws)  # validates
+    results = []
+    for seed in range(args.first, args.first + args.seeds):
+        r = tie_light_knot(
+            seed, params, vary=not args.fixed, pull_test=not args.no_pull_test, progress=False
+        )
+        results.append(r)
+        print(json.dumps({"seed": seed, **r.summary()}), flush=True)
+    names: dict[str, int] = {}
+    for r in results:
+        names[r.knot_type] = names.get(r.knot_type, 0) + 1
+    total = {
+        "episodes": len(results),
+        "target": results[0].target,
+        "target_tied": sum(r.knot_name == r.target for r in results),
+        "tied_and_held": sum(r.success for r in results),
+        "knot_types": names,
+    }
+    print(json.dumps(total))
     return 0
 
 

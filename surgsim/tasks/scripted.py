@@ -1,4 +1,4 @@
-"""A scripted expert: the two-handed instrument tie as timed per-gripper tip targets.
+"""A scripted expert: a two-handed surgical tie as timed per-gripper tip targets.
 
 The plan is a :class:`surgsim.demonstration.Demonstration` with arms ``left`` and ``right``,
 each an ``ArmTrack`` sampled at ``rate_hz`` (150 Hz by default, the robots' rate):
@@ -14,11 +14,26 @@ linearly between samples when the physics runs faster) and its jaws to the closu
 engage when the jaws close on the thread (:mod:`surgsim.sim.grasp`). :mod:`surgsim.tasks.mocap`
 does this for the light scene.
 
-The choreography (paper, II-B), from the start state with the needle in the left gripper:
-the left gripper pulls the thread out and winds it about the right gripper's jaws (one loop for a
-half knot, two for a surgeon's throw), the right gripper grasps the loose tail, pulls it through
-the loop, and both tighten at a limited speed (a step in tension whips the thread through itself,
-design.md). A square knot is two throws wound opposite ways.
+The choreography, from the start state with the needle in the left gripper: the left gripper
+puts the needle down and takes the long end 5 cm from the tissue; the right gripper takes the
+tail's end and keeps it to the end. In each throw the left hand holds the long end taut and low
+across the bite (over the tail's exit), with its jaws pointing along the long end; the right
+hand, its jaws pointing the same way so that neither shaft crosses the long end, winds the tail
+once about the long end (twice for a surgeon's throw), advancing towards the left jaws, and
+then draws the tail out to the far side while the left hand lays the long end to the near side,
+at a limited speed (a step in tension whips the thread through itself, design.md). The second
+throw is the mirror image of the first across the bite's normal plane, so it winds the other
+way: a square knot.
+
+Why this and not the instrument tie of paper II-B (the long end wound about the right jaws,
+which then reach through the loop for the tail): wound on ideal curves and closed as
+:func:`surgsim.scoring.score_knot` closes them, only one of the variants of each tie reads as
+a trefoil; for the wrap about a held strand it is the one whose first pass goes over the held
+strand and advances towards its holder, with the held strand lying across the bite (held
+steeply up from its exit, every variant reads as the unknot: the two strands are then only
+twisted about each other). In the simulation the loop of the instrument tie slid off the jaws
+or the released tail sprang out of reach; the wrap about a held, taut strand keeps the topology
+the hands' paths give it.
 
 Human-like variation (seeded): tremor (sum of sinusoids at 8-12 Hz, about 0.3 mm RMS per
 axis), speed changes (each move's duration scaled randomly), and dwells at precise points
@@ -83,7 +98,7 @@ class KnotParams:
     tremor: float = 0.0003
     tremor_band: tuple[float, float] = (8.0, 12.0)
     speed_jitter: float = 0.15
-    dwell: tuple[float, float] = (0.1, 0.3)
+    dwell: tuple[float, float] = (0.25, 0.35)
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -307,31 +322,25 @@ def _sample(
     return tracks, tuple(phases)
 
 
-def _circle(center: np.ndarray, radius: float, phi0: float, phi1: float, n: int) -> np.ndarray:
-    """Points on a circle about the x axis through ``center`` (y-z plane): (n, 3)."""
-    phi = np.linspace(phi0, phi1, n)
-    return np.stack(
-        [np.full(n, center[0]), center[1] + radius * np.cos(phi), center[2] + radius * np.sin(phi)],
-        axis=1,
-    )
+_DOWN = np.array([0.0, 0.0, -1.0])
+_Y = np.array([0.0, 1.0, 0.0])
+_HOVER = 0.012  # height above a grasp point from which the jaws descend (m)
 
-
-_FORWARD_DOWN = np.array([np.cos(np.radians(40)), 0.0, -np.sin(np.radians(40))])
+# Geometry of a throw, in the stitch frame of the first throw (m); the second throw is its
+# mirror image in x. The long end's exit lies at -x, the tail's at +x (suture module).
+_LONG_EXIT = np.array([-0.003, 0.0, 0.0])
+_LONG_HOLD = np.array([0.046, 0.0, 0.008])  # the left jaws hold the long end taut here
+_LONG_HOLD_AGAIN = np.array([0.035, 0.0, 0.008])  # the same for later throws (less thread)
+_WRAP_AT = (0.015, 0.012)  # distance along the long end from its exit to the wrap (first, later)
+_WRAP_RADIUS = 0.005  # radius of the right tip's circle about the long end
+_WRAP_ADVANCE = 0.0015  # the circle advances this far towards the left jaws, each side
+_TAIL_OUT = np.array([-0.030, 0.0, 0.008])  # the tail is drawn out to the far side
+_LONG_OUT = np.array([0.030, 0.0, 0.008])  # and the long end to the near side
+_TAIL_LAY = np.array([0.045, 0.0, 0.003])  # later throws: the tail laid back on the tissue
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
     return np.asarray(v, dtype=float) / np.linalg.norm(v)
-
-
-def _tilted(direction: float, down_deg: float) -> np.ndarray:
-    """Unit vector along +-x (``direction``) tilted ``down_deg`` degrees towards -z."""
-    c, s = np.cos(np.radians(down_deg)), np.sin(np.radians(down_deg))
-    return np.array([direction * c, 0.0, -s])
-
-
-_DOWN = np.array([0.0, 0.0, -1.0])
-_Y = np.array([0.0, 1.0, 0.0])
-_HOVER = 0.012  # height above a grasp point from which the jaws descend (m)
 
 
 def _grasp_from_above(
@@ -339,7 +348,9 @@ def _grasp_from_above(
 ) -> None:
     """Open the jaws above ``point``, descend, close on the thread there (jaws pointing down,
     closing across the thread's direction ``along``), and dwell."""
-    closing = _unit(np.cross(_DOWN, along))
+    closing = np.cross(_DOWN, along)
+    # A thread rising steeply has no horizontal direction to close across: close along y.
+    closing = _unit(closing) if np.linalg.norm(closing) > 0.2 * np.linalg.norm(along) else _Y
     above = point + np.array([0.0, 0.0, _HOVER])
     script.move(f"{name}/approach", 1.5, **{side: (above, _DOWN, closing, 0.0)})
     script.move(f"{name}/descend", 0.8, **{side: (point, _DOWN, closing, 0.0)})
@@ -348,115 +359,68 @@ def _grasp_from_above(
     script.dwell(f"{name}/dwell_close")
 
 
-def _wind_about(
-    script: _Script,
-    k: int,
-    ring: np.ndarray,
-    e1: np.ndarray,
-    e2: np.ndarray,
-    along: np.ndarray,
-    wind: int,
-    wraps: int,
-    right: tuple[np.ndarray, np.ndarray],
-) -> float:
-    """Present the right jaws and wind the long end ``wraps`` times about them (stitch frame).
-
-    The loop is a circle of 9 mm radius about ``ring`` in the plane of ``e1`` (up) and ``e2``;
-    ``along`` is the jaws' axis and ``right`` their (tip position, axis) while presented.
-    The left hand starts beside the jaws on the side from which the first move goes down (wind
-    = +1: down first, between the jaws and the tissue, then over the top), and ends drawing the
-    long end back and up so the loop hugs the jaws instead of springing off.
+def _wrap_circle(k: int, wind: int, wraps: int) -> tuple[np.ndarray, np.ndarray]:
+    """The right tip's path about the long end for throw ``k`` (first-throw frame).
 
     Returns:
-        The side (+1 / -1 along the stitch frame's y) on which the long end was snugged.
+        (n, 3) points of the path and the unit direction (3,) of the held long end, from the
+        left jaws towards the exit (the jaws of both hands point along it, so that neither
+        shaft crosses the long end while the right hand circles it).
     """
-    radius = 0.009
-    phi0 = 0.0 if wind > 0 else np.pi
-    side_y = -1.0 if wind > 0 else 1.0
-    start = ring + radius * (np.cos(phi0) * e2 + np.sin(phi0) * e1)
-    script.move(
-        f"throw{k}/present",
-        2.0,
-        left=(start + np.array([0.0, 0.0, 0.004]), None, None, 1.0),
-        right=(right[0], right[1], _Y, 1.0),
+    hold = _LONG_HOLD if k == 0 else _LONG_HOLD_AGAIN
+    axis = _unit(_LONG_EXIT - hold)
+    e1 = _unit(np.cross(axis, [0.0, 0.0, 1.0]))
+    e2 = np.cross(axis, e1)
+    centre = _LONG_EXIT - axis * _WRAP_AT[min(k, 1)]
+    n = 16 * wraps + 1
+    # Start on the side that makes the first pass go over the long end, and advance towards
+    # the left jaws: only that wrap, drawn across to the far side, closes to a trefoil
+    # (checked on ideal curves with score_knot; the other variants read as the unknot).
+    phi = np.linspace(0.0, wind * 2.0 * np.pi * wraps, n) + (np.pi if wind > 0 else 0.0)
+    advance = np.linspace(_WRAP_ADVANCE, -_WRAP_ADVANCE * (2 * wraps - 1), n)
+    path = (
+        centre
+        + _WRAP_RADIUS * (np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
+        + axis * advance[:, None]
     )
+    return path, axis
+
+
+def _throw(script: _Script, k: int, wind: int, wraps: int) -> None:
+    """One throw (stitch frame), the right hand holding the tail's end throughout.
+
+    The left hand holds the long end taut and low across the bite, over the tail's exit; the
+    right hand winds the tail ``wraps`` times about it (``wind`` +1 / -1 sets the handedness),
+    advancing towards the left jaws, then draws the tail out to the far side while the left
+    hand lays the long end to the near side, at a limited speed. Throw ``k`` >= 1 is the mirror
+    image of the first in x (the tail lies on the -x side after the first), so it winds the
+    other way in the world: two half throws make a square knot.
+    """
+    mirror = np.diag([1.0 if k % 2 == 0 else -1.0, 1.0, 1.0])
+    path, axis = _wrap_circle(k, wind, wraps)
+    path, axis = path @ mirror.T, mirror @ axis
+    hold = mirror @ (_LONG_HOLD if k == 0 else _LONG_HOLD_AGAIN)
+    if k > 0:
+        # Lay the tail back on the tissue beyond the knot, its shaft leaning outwards, then
+        # carry the long end over to that side above it.
+        lean = mirror @ _unit(np.array([-0.5, 0.0, -0.866]))
+        script.move(f"throw{k}/lay", 3.0, right=(mirror @ _TAIL_LAY, lean, _Y, 1.0))
+        above = hold + np.array([0.0, 0.0, 0.015])
+        script.move(f"throw{k}/carry", 3.0, left=(above, axis, _Y, 1.0))
+    lift = path[0] + 0.006 * axis
+    script.move(f"throw{k}/lift", 3.0, left=(hold, axis, _Y, 1.0), right=(lift, axis, _Y, 1.0))
+    script.move(f"throw{k}/present", 1.0, right=(path[0], axis, _Y, 1.0))
     script.dwell(f"throw{k}/dwell_present")
-    phi = np.linspace(phi0, phi0 - wind * 2 * np.pi * wraps, 16 * wraps + 1)
-    loop = ring + radius * (np.cos(phi)[:, None] * e2 + np.sin(phi)[:, None] * e1)
     script.move(
-        f"throw{k}/wind", 2.5 * wraps, via={"left": loop[1:-1]}, left=(loop[-1], None, None, 1.0)
+        f"throw{k}/wind", 3.0 * wraps, via={"right": path[1:-1]}, right=(path[-1], None, None, 1.0)
     )
-    snug = ring - 0.008 * along + np.array([0.0, 0.02 * side_y, 0.012])
-    script.move(f"throw{k}/snug", 0.8, left=(snug, None, None, 1.0))
-    return side_y
-
-
-def _throw(
-    script: _Script, k: int, wind: int, wraps: int, toward: float, tail_point: np.ndarray
-) -> None:
-    """One throw of the instrument tie (stitch frame): the left hand holds the long end, the
-    tail lies towards ``toward`` (+1: +x, -1: -x); ``wind`` is the sense of the wrap about the
-    stitch frame's +x axis (+1: down first on the -y side, i.e. clockwise seen from +x).
-
-    The right jaws point from above the bite at the tail, so that they reach the tail by
-    sliding along their own axis through the loop, which stays where it was wound.
-    """
-    ring = np.array([-toward * 0.002, 0.0, 0.014])  # where the loop is wound and stays
-    grip = tail_point + np.array([0.0, 0.0, 0.001])
-    flat = np.array([toward, 0.0, 0.0])  # the jaws lie level while the loop is wound
-    e1 = np.array([0.0, 0.0, 1.0])
-    e2 = np.array([0.0, -1.0, 0.0])  # the same for both sides: wind is a sense about +x
-    post = ring + 0.005 * flat  # the loop sits over the jaws, 5 mm behind the tip site
-    side_y = _wind_about(script, k, ring, e1, e2, flat, wind, wraps, right=(post, flat))
-    # Push the jaws on through the loop so it rides on the shaft, then aim them at the tail,
-    # turning about the loop.
-    script.move(f"throw{k}/seat", 1.0, right=(ring + 0.02 * flat, None, None, 1.0))
-    ax = _unit(grip - ring)
-    script.move(f"throw{k}/aim", 1.0, right=(ring + 0.02 * ax, ax, _Y, 1.0))
     script.dwell(f"throw{k}/dwell_wound")
-    # Slide the open jaws along their axis through the loop to the tail, and take it.
-    script.move(f"throw{k}/reach", 2.5, right=(grip, None, None, 0.0))
-    script.dwell(f"throw{k}/dwell_reach")
-    script.move(f"throw{k}/grasp", 0.4, right=(grip, None, None, 1.0))
-    script.dwell(f"throw{k}/dwell_grasp")
-    # Back out through the loop, drawing the tail's end through it.
-    # (on the far side from the left hand, which holds the long end beside the loop).
-    back = ring - 0.025 * ax + np.array([0.0, -0.008 * side_y, 0.008])
-    script.move(f"throw{k}/pull_through", 3.0, right=(back, None, None, 1.0))
-    # Tighten at a limited speed: the tail to the far side, the long end to the near side.
+    script.move(f"throw{k}/pull", 4.0, right=(mirror @ _TAIL_OUT, None, None, 1.0))
     script.move(
         f"throw{k}/tighten",
         4.0,
-        left=(np.array([toward * 0.02, -0.005, 0.01]), None, None, 1.0),
-        right=(np.array([-toward * 0.02, 0.005, 0.01]), None, None, 1.0),
-    )
-    script.dwell(f"throw{k}/dwell_tight")
-
-
-def _rethrow(script: _Script, k: int, wind: int, wraps: int, tail_side: float) -> None:
-    """A further throw while the right jaws still hold the tail's end (stitch frame).
-
-    The right jaws point from the tail's side at the knot, the tail running from their tips to
-    the knot; the left hand winds the long end about them, and backing the jaws out of the
-    loop draws the tail's end through it. ``tail_side`` is where the tail lies (+1: +x).
-    """
-    knot = np.array([0.0, 0.0, 0.002])
-    tip = np.array([tail_side * 0.014, 0.0, 0.014])
-    ax = _unit(knot - tip)
-    e1 = _unit(np.array([0.0, 0.0, 1.0]) - ax[2] * ax)
-    e2 = np.cross(ax, e1)
-    ring = tip - 0.005 * ax
-    side_y = _wind_about(script, k, ring, e1, e2, ax, wind, wraps, right=(tip, ax))
-    script.dwell(f"throw{k}/dwell_wound")
-    # Short moves: the tail between the knot and the jaws is taut, and pulling an
-    # inextensible thread much further makes the solve blow up.
-    back = ring - 0.015 * ax + np.array([0.0, -0.006 * side_y, 0.006])
-    script.move(f"throw{k}/pull_through", 3.0, right=(back, None, None, 1.0))
-    script.move(
-        f"throw{k}/tighten",
-        4.0,
-        left=(np.array([-tail_side * 0.015, -0.005, 0.01]), None, None, 1.0),
-        right=(np.array([tail_side * 0.015, 0.005, 0.01]), None, None, 1.0),
+        left=(mirror @ _LONG_OUT, _DOWN, _Y, 1.0),
+        right=(mirror @ _TAIL_OUT, _DOWN, _Y, 1.0),
     )
     script.dwell(f"throw{k}/dwell_tight")
 
@@ -502,12 +466,10 @@ def scripted_knot(
     script.move("needle/release", 0.6, left=(lift, None, None, 0.0))
     strand = local(strand_point[0])
     _grasp_from_above(script, "left", "strand", strand, rot.T @ np.asarray(strand_point[1]))
-    tail = local(tail_point[0])
+    # The right hand takes the tail's end and keeps it to the end.
+    tail = local(tail_point[0]) + np.array([0.0, 0.0, 0.001])
+    _grasp_from_above(script, "right", "tail", tail, rot.T @ np.asarray(tail_point[1]))
     for k, kind in enumerate(params.throws):
-        wind = params.first_wind * (1 if k % 2 == 0 else -1)
-        if k == 0:
-            _throw(script, k, wind, THROWS[kind], 1.0, tail)
-        else:  # the right jaws keep the tail's end; the tail lies on the -x side now
-            _rethrow(script, k, wind, THROWS[kind], -1.0)
+        _throw(script, k, params.first_wind, THROWS[kind])
     tracks, phases = _sample(script, start, rot, origin)
     return ScriptedKnot(Demonstration(tracks, params.rate_hz), phases, params)
