@@ -8,6 +8,7 @@ gripper's mocap body is set to the target tool pose and its jaw actuator to the 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -83,6 +84,7 @@ def execute_plan(
     *,
     progress: bool | None = None,
     check_every: int = 10,
+    on_step: Callable[[int], None] | None = None,
 ) -> ExecutionResult:
     """Run ``plan`` in ``scene`` from its current state until the plan's last sample.
 
@@ -91,6 +93,7 @@ def execute_plan(
         plan: a plan with arms ``left`` and ``right``.
         progress: show a tqdm bar; ``None`` shows it only on a terminal.
         check_every: steps between slip and stretch measurements.
+        on_step: called with the step's index after each physics step (e.g. to render).
 
     Returns:
         Counts, timing, the grasp log and the worst slip and stretch seen.
@@ -125,6 +128,8 @@ def execute_plan(
             scene.set_gripper(side, pos, quat, 1.0 - closure)
         scene.step()
         steps += 1
+        if on_step is not None:
+            on_step(k)
         if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > bad:
             unstable = True  # MuJoCo reset the state; the rest of the plan would be meaningless
             break
