@@ -121,16 +121,7 @@ def run(args: argparse.Namespace) -> int:
             f"{unstable}, {entry['wall_seconds']:.0f} s -> {path}",
             file=log,
         )
-    summary = _summary(episodes)
-    (out / "record.json").write_text(json.dumps(summary, indent=1) + "\n")
-    print(
-        f"{summary['successes']}/{summary['episodes']} episodes tied the target knot and held; "
-        f"summary in {out / 'record.json'}",
-        file=log,
-    )
-    if args.json:
-        print(json.dumps(summary, indent=1))
-    return 0
+    return _finish(args, out, episodes, log)
 
 
 def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tuple) -> int:
@@ -165,6 +156,11 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
             f"slip {_mm(entry['slip_mm'])}{unstable}, {entry['wall_seconds']:.0f} s -> {path}",
             file=log,
         )
+    return _finish(args, out, episodes, log)
+
+
+def _finish(args: argparse.Namespace, out: Path, episodes: list[dict], log: object) -> int:
+    """Write ``record.json``, say how many tied and held, print the summary with ``--json``."""
     summary = _summary(episodes)
     (out / "record.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(
