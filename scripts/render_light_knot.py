@@ -31,8 +31,8 @@ def main() -> None:
 
     from surgsim.render import FrameRenderer
     from surgsim.scoring import score_knot
-    from surgsim.sim.light import SIDES, LightScene
-    from surgsim.tasks.mocap import execute_plan, light_knot_plan, rest
+    from surgsim.sim.light import LightScene
+    from surgsim.tasks.mocap import execute_plan, light_knot_plan, open_jaws, rest
     from surgsim.tasks.scripted import KnotParams
 
     scene = LightScene()
@@ -46,12 +46,9 @@ def main() -> None:
                 frames.append(renderer.render(scene.data))
 
         execute_plan(scene, knot.plan, on_step=grab)
-        m, d = scene.model, scene.data
-        for side in SIDES:  # open the jaws where they are and let the thread settle
-            mocap = m.body(f"{side}/target").mocapid[0]
-            scene.set_gripper(side, d.mocap_pos[mocap].copy(), d.mocap_quat[mocap].copy(), 1.0)
+        open_jaws(scene)  # and let the thread settle
         rest(scene, 1.0)
-        frames.extend([renderer.render(d)] * 30)
+        frames.extend([renderer.render(scene.data)] * 30)
     report = score_knot(scene.thread_points())
     (DOCS / "img").mkdir(parents=True, exist_ok=True)
     mediapy.write_video(DOCS / "light_square_knot.mp4", frames, fps=30)

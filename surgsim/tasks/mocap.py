@@ -19,7 +19,7 @@ from tqdm import tqdm
 from surgsim.demonstration import Demonstration
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import SIDES, LightConfig, LightScene
-from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot
+from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
 
 __all__ = [
     "Crossings",
@@ -28,6 +28,7 @@ __all__ = [
     "crossings",
     "execute_plan",
     "light_knot_plan",
+    "open_jaws",
     "rest",
     "tie_light_knot",
 ]
@@ -150,6 +151,14 @@ def execute_plan(
     return ExecutionResult(steps, wall, tuple(log), slip, stretch, unstable)
 
 
+def open_jaws(scene: LightScene) -> None:
+    """Open both grippers' jaws fully where they are (releasing what they hold)."""
+    m, d = scene.model, scene.data
+    for side in SIDES:
+        mocap = m.body(f"{side}/target").mocapid[0]
+        scene.set_gripper(side, d.mocap_pos[mocap].copy(), d.mocap_quat[mocap].copy(), 1.0)
+
+
 def rest(scene: LightScene, seconds: float) -> None:
     """Hold both grippers where they are for ``seconds`` of simulated time."""
     scene.step(round(seconds / scene.model.opt.timestep))
@@ -255,52 +264,6 @@ def _varied_config(seed: int, vary: bool) -> LightConfig:
     )
 
 
-def run_seeds(
-    throws: tuple[str, ...], seeds: int, vary: bool = True, first: int = 0
-) -> list[dict[str, object]]:
-    """Tie the scripted knot in the light scene for seeds ``first .. first+seeds-1``; one
-    report each.
-
-    Each report has the seed, the knot type read by ``surgsim.scoring.score_knot`` after 1 s of
-    rest, the signed crossings of tail and long end seen along the tissue normal at the end of
-    the tie and after the rest, whether the run stayed stable, and physics steps per second.
-    """
-    from surgsim.scoring import score_knot
-
-    out = []
-    for seed in range(first, first + seeds):
-        scene = LightScene(_varied_config(seed, vary))
-        knot = light_knot_plan(scene, KnotParams(throws=throws, seed=seed))
-        result = execute_plan(scene, knot.plan, progress=False)
-        m, d = scene.model, scene.data
-        normal = d.xmat[m.body("tissue").id].reshape(3, 3)[:, 2]
-        entry, exit_ = scene.suture.held_vertices[0], scene.suture.held_vertices[-1]
-        held = scene.grasps["left"].held(m, d)
-        last = held.vertex + 1 if held is not None and held.kind == "thread" else None
-
-        tail, long_end = slice(0, entry + 1), slice(exit_, last)
-        pts = scene.thread_points()
-        tied = crossings(pts[tail], pts[long_end], normal)
-        if not result.unstable:
-            rest(scene, 1.0)
-        pts = scene.thread_points()
-        finite = bool(np.all(np.isfinite(pts)))
-        report = score_knot(pts).knot_type if finite and not result.unstable else "unstable"
-        out.append(
-            {
-                "seed": seed,
-                "knot_type": report,
-                "crossings_tied": tied.signed,
-                "crossings_rested": crossings(pts[tail], pts[long_end], normal).signed
-                if finite
-                else None,
-                "unstable": result.unstable,
-                "steps_per_second": round(result.steps_per_second, 1),
-            }
-        )
-    return out
-
-
 @dataclass(frozen=True, eq=False)
 class LightKnotResult:
     """One scripted tie in the light scene, scored.
@@ -349,9 +312,6 @@ class LightKnotResult:
         }
 
 
-_TARGETS = {("half",): "half knot", ("half", "half"): "square", ("surgeon", "half"): "surgeon's"}
-
-
 def tie_light_knot(
     seed: int,
     params: KnotParams | None = None,
@@ -377,9 +337,7 @@ def tie_light_knot(
     result = execute_plan(scene, knot.plan, progress=progress)
     m, d = scene.model, scene.data
     if not result.unstable:
-        for side in SIDES:  # open the jaws where they are: no grasp takes the pull
-            mocap = m.body(f"{side}/target").mocapid[0]
-            scene.set_gripper(side, d.mocap_pos[mocap].copy(), d.mocap_quat[mocap].copy(), 1.0)
+        open_jaws(scene)  # no grasp takes the pull
         rest(scene, 1.0)
     finite = bool(np.all(np.isfinite(scene.thread_points())))
     if result.unstable or not finite:
@@ -396,7 +354,7 @@ def tie_light_knot(
         execution=result,
         knot_type=knot_type,
         knot_name=name,
-        target=_TARGETS.get(tuple(base.throws), "other"),
+        target=target_name(base),
         held=held,
         slip_mm=slip,
         stitch_pos=tuple(float(v) for v in cfg.stitch_pos),

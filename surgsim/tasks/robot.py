@@ -48,7 +48,7 @@ from surgsim.scoring import (
 )
 from surgsim.sim.grasp import Grasp, GraspConfig
 from surgsim.sim.scene import Scene, SceneConfig, build_scene
-from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot
+from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
 
 __all__ = [
     "BITE_YAW",
@@ -267,7 +267,7 @@ class RobotKnotResult:
     def success(self) -> bool:
         """The knot is the plan's target and held the pull test."""
         ok = not self.unstable
-        return ok and self.knot_name == _target_name(self.plan.params) and self.held
+        return ok and self.knot_name == target_name(self.plan.params) and self.held
 
     def summary(self) -> dict[str, object]:
         """JSON-serialisable figures of the run."""
@@ -281,7 +281,7 @@ class RobotKnotResult:
         return {
             "knot_type": self.score.knot.knot_type,
             "knot_name": self.knot_name,
-            "target": _target_name(self.plan.params),
+            "target": target_name(self.plan.params),
             "held": self.held,
             "success": self.success,
             "slip_mm": None if sec is None else _finite(sec.slip_mm),
@@ -312,14 +312,6 @@ class RobotKnotResult:
 
 def _finite(x: float) -> float | None:
     return float(x) if np.isfinite(x) else None
-
-
-def _target_name(params: KnotParams) -> str:
-    if len(params.throws) == 1:
-        return "half knot" if params.throws[0] == "half" else "surgeon's"
-    if len(params.throws) == 2 and params.throws[1] == "half":
-        return "square" if params.throws[0] == "half" else "surgeon's"
-    return "other"
 
 
 def _needle_grip_quat(model: mujoco.MjModel, data: mujoco.MjData, scene: Scene, port: np.ndarray):

@@ -61,6 +61,7 @@ __all__ = [
     "ScriptedKnot",
     "quat_from_axes",
     "scripted_knot",
+    "target_name",
 ]
 
 #: Throw kinds: number of wraps of the long end about the right jaws.
@@ -158,6 +159,15 @@ class ScriptedKnot:
     def duration(self) -> float:
         """Length of the plan (s)."""
         return float(self.plan.arms["left"].t[-1])
+
+
+def target_name(params: KnotParams) -> str:
+    """The common name (``surgsim.scoring`` names) of the knot that ``params.throws`` tie."""
+    if len(params.throws) == 1:
+        return "half knot" if params.throws[0] == "half" else "surgeon's"
+    if len(params.throws) == 2 and params.throws[1] == "half":
+        return "square" if params.throws[0] == "half" else "surgeon's"
+    return "other"
 
 
 def quat_from_axes(z: np.ndarray, y_hint: np.ndarray) -> np.ndarray:
@@ -441,7 +451,7 @@ def scripted_knot(
             holds the needle.
         right_start: the same for the right gripper (jaws open).
         strand_point: (position (3,), direction (3,)) in the world of the point of the long end
-            the left hand takes after putting the needle down (about 4 cm from the tissue), as
+            the left hand takes after putting the needle down (about 5 cm from the tissue), as
             it lies in the start state.
         tail_point: the same for the tail, near its end.
 
