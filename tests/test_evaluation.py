@@ -185,3 +185,18 @@ def test_fixtures_file_sets_the_demonstrated_stitch(small_skill, tmp_path) -> No
     (copy / "fixtures.json").write_text(json.dumps({"stitch_pos": [0, 0]}))
     with pytest.raises(SurgsimError, match=r"fixtures\.json"):
         load_policy(copy)
+
+
+def test_light_start_poses_are_each_grippers_own_target() -> None:
+    from surgsim.evaluation.backends import light_start_poses
+    from surgsim.sim.light import LightConfig, LightScene
+
+    scene = LightScene(LightConfig(stitch_pos=(0.004, -0.002, 1.0)))
+    starts = light_start_poses(scene)
+    m, d = scene.model, scene.data
+    # The left jaws hold the needle, the right gripper waits at its start in the stitch frame.
+    left_tip = d.site_xpos[m.site("left/tool_tip").id]
+    assert np.linalg.norm(starts["left"][0] - left_tip) < 1e-3
+    want = np.asarray(scene.config.stitch_pos) + np.asarray(scene.config.right_start)
+    assert np.allclose(starts["right"][0], want, atol=1e-9)
+    assert np.linalg.norm(starts["left"][0] - starts["right"][0]) > 0.02

@@ -50,6 +50,17 @@ def test_one_shot_plan_reproduces_the_demonstration(one_shot) -> None:
             grip = np.interp(td, rec.t, rec.gripper)
             assert np.abs(grip - tr.gripper[w]).max() < 0.05
         assert n_prims == len(skill.sequence(arm))
+        # Between primitives too: a chunk keeps the demonstrated schedule (it waits where the
+        # demonstration waited, a dwell at a primitive's end included) and a chunk that is no
+        # straight line is replayed along its recording, so the whole plan stays within 3 mm.
+        td = plan.demo_time[arm]
+        want = np.column_stack([np.interp(td, rec.t, rec.position[:, k]) for k in range(3)])
+        err = np.linalg.norm(tr.position - want, axis=1)
+        assert err.max() < 3e-3, (arm, err.max())
+        # After the lead-in, plan time is demonstration time + 0.5 s (within the few targets
+        # a primitive is delayed by its predecessor's end).
+        after = (tr.t > 0.5 + skill.sequence(arm)[0].start_time + 0.5) & (td < rec.t[-1] - 0.1)
+        assert np.abs(tr.t[after] - 0.5 - td[after]).max() < 0.3
         # The demonstrated schedule is kept (plan time = demo time + lead-in).
         assert abs(plan.duration - (demo.duration + 0.5)) < 0.05
     # Most primitives follow the flow's particle; the rest its preset path (reported).

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -22,7 +23,10 @@ from surgsim.evaluation.result import EpisodeResult, failure_cause
 from surgsim.policy import Fixtures, PolicyPlan, SkillPolicy
 from surgsim.scoring import KnotScoreConfig, SecurityConfig, SutureScore, score_suture
 
-__all__ = ["cut_plan", "failed_result", "run_light", "run_robot"]
+if TYPE_CHECKING:
+    from surgsim.sim.light import LightScene
+
+__all__ = ["cut_plan", "failed_result", "light_start_poses", "run_light", "run_robot"]
 
 _SIDES = ("left", "right")
 
@@ -200,6 +204,21 @@ def _open_and_hold(
     return out
 
 
+def light_start_poses(scene: LightScene) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Each gripper's commanded tool pose now: side -> (position (3,) m, quaternion (4,)
+    w x y z), read from its mocap target ``<side>/target``.
+
+    (The gripper bodies are free bodies welded to those targets; their own ``mocapid`` is -1,
+    which indexes the last target, the right one, for both sides.)
+    """
+    model, data = scene.model, scene.data
+    out = {}
+    for side in _SIDES:
+        k = int(model.body(f"{side}/target").mocapid[0])
+        out[side] = (data.mocap_pos[k].copy(), data.mocap_quat[k].copy())
+    return out
+
+
 def run_light(
     policy: SkillPolicy,
     spec: EpisodeSpec,
@@ -232,10 +251,7 @@ def run_light(
     except SurgsimError as exc:
         return failed_result(spec, "start", str(exc), clock)
     model, data = scene.model, scene.data
-    starts = {}
-    for side in _SIDES:
-        mocap = int(model.body(f"{side}/gripper").mocapid[0])
-        starts[side] = (data.mocap_pos[mocap].copy(), data.mocap_quat[mocap].copy())
+    starts = light_start_poses(scene)
     obstacles = () if spec.obstacle is None else (Sphere(spec.obstacle[0], spec.obstacle[1]),)
     try:
         plan = policy.plan(Fixtures(spec.tissue_pos, spec.tissue_quat, obstacles), starts, False)
@@ -243,9 +259,8 @@ def run_light(
     except SurgsimError as exc:
         return failed_result(spec, "plan", str(exc), clock)
     run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False)
-    for side in _SIDES:
-        mocap = int(model.body(f"{side}/gripper").mocapid[0])
-        scene.set_gripper(side, data.mocap_pos[mocap].copy(), data.mocap_quat[mocap].copy(), 1.0)
+    for side, (pos, quat) in light_start_poses(scene).items():
+        scene.set_gripper(side, pos, quat, 1.0)  # open where they are
     rest(scene, config.settle)
     if _unstable(data):
         return failed_result(spec, "unstable", _unstable(data), clock)

@@ -43,8 +43,6 @@ class PolicyConfig:
         max_speed: no primitive's targets move faster than this (m/s); where the replayed
             timing would (a stretch the recording's progress skips), it is slowed down. The
             scripted expert moves at up to 0.1 m/s.
-        tail_time: the particle's approach to a primitive's end after the flow's clock has
-            finished is replayed within at most this time (s).
         keep_timing: retime each particle trajectory by its instance's own recording (the
             flow's phase mapped onto the recording at the same fraction of the path), so the
             plan keeps the demonstrated schedule, dwells included, and the arms stay
@@ -62,9 +60,9 @@ class PolicyConfig:
     gripper_fixture: bool = True
     shape: str = "instance"
     max_deviation: float = 0.003
-    tail_time: float = 0.1
     max_speed: float = 0.12
     keep_timing: bool = True
+    chunk_tolerance: float = 0.002
 
     def __post_init__(self) -> None:
         if not isinstance(self.flow, FlowConfig):
@@ -77,9 +75,9 @@ class PolicyConfig:
             ("still_tolerance", self.still_tolerance > 0, "> 0"),
             ("fixture_radius", self.fixture_radius > 0, "> 0"),
             ("shape", self.shape in ("instance", "group"), "'instance' or 'group'"),
-            ("tail_time", self.tail_time >= 0, ">= 0"),
             ("max_deviation", self.max_deviation > 0, "> 0"),
             ("max_speed", self.max_speed > 0, "> 0"),
+            ("chunk_tolerance", self.chunk_tolerance > 0, "> 0"),
         )
         for name, ok, expected in checks:
             if not ok:

@@ -51,9 +51,8 @@ from surgsim.policy.retime import (
     interp_monotone,
     limit_speed,
     path_progress,
-    strictly_increasing,
 )
-from surgsim.skill import PrimitiveInstance, Skill
+from surgsim.skill import ChunkSection, GroupMember, PrimitiveInstance, Skill
 
 __all__ = ["PlannedSegment", "PolicyPlan", "SkillPolicy", "StartPose"]
 
@@ -121,6 +120,10 @@ class _Piece(NamedTuple):
     pos: NDArray[np.float64]  # (K, 3) m
     grip: NDArray[np.float64]  # (K,)
     td: NDArray[np.float64]  # demonstration time (s)
+
+
+#: Chunks with a chord shorter than this (m) are eased along by time, not by their recording.
+_MIN_CHORD = 0.003
 
 
 def _min_jerk(s: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -336,30 +339,68 @@ class SkillPolicy:
         member = self.skill.groups[p.group].members[p.member]
         if self.config.keep_timing:
             # The flow's phase (its clock, at most ``lead`` cells ahead of the particle) as a
-            # fraction of the path, mapped onto the instance's own recording at the same
-            # fraction of its length: the plan replays the demonstrated speed profile, dwells
-            # included, and the arms stay synchronised as demonstrated.
-            s_flow = np.interp(clock, inst.samples.t, inst.samples.s)
-            s_flow = np.maximum.accumulate(
-                np.clip(s_flow / max(float(inst.samples.s[-1]), 1e-12), 0, 1)
+            # fraction of the path: where the flow was when it produced each target.
+            phase = np.interp(clock, inst.samples.t, inst.samples.s)
+            phase = np.maximum.accumulate(
+                np.clip(phase / max(float(inst.samples.s[-1]), 1e-12), 0.0, 1.0)
             )
-            s_member = path_progress(member.xy, inst.path)
-            t_member = interp_monotone(s_flow, s_member, member.t)
-            # Where the phase stands still (the particle catching up) keep time moving a little.
-            t_member = strictly_increasing(
-                t_member, 0.25 / self.config.rate_hz, self.config.tail_time
-            )
-            td = t_member  # a member's times are on its demonstration's clock
+            world, td = self._replay_timing(world, phase, member, inst.path)
             tau = self._tau(td)
+            grip = self._primitive_grip(p.arm, td, member)
         else:
             phase = np.clip(clock / max(inst.duration, 1e-12), 0.0, 1.0)
             t_member = member.t[0] + phase * (member.t[-1] - member.t[0])
             td = p.start_time + phase * (p.end_time - p.start_time)
             local = traj.t if source == "particle" else clock
             tau = self._tau(p.start_time) + local
-        grip = np.interp(t_member, member.t, member.gripper)
+            grip = np.interp(t_member, member.t, member.gripper)
         tau = limit_speed(tau, world, self.config.max_speed)
         return _Piece(tau, world, grip, td), cells, source, deviation
+
+    @staticmethod
+    def _replay_timing(
+        world: NDArray, phase: NDArray, member: GroupMember, path: NDArray
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The flow's targets ``world`` (K, 3) m, produced at flow phases ``phase`` (K,)
+        (fraction of the path, non-decreasing), retimed by the instance's own recording.
+
+        The recording's progress along the primitive's path (``path`` (M, 2), plane frame;
+        tremor and dwells add none) is matched to the first target of that phase; between
+        them the targets are followed by their arc length (so where the particle moves while
+        the phase stands still, catching up or passing an obstacle, its path is kept). The
+        times are the recording's own samples and the first time each target is reached, so
+        the plan keeps the demonstrated speed profile and every dwell in place: a grip that
+        closes while the tip holds still closes there, at the demonstrated time, not spread
+        over the dwell or cut off at the primitive's end.
+
+        Returns:
+            Positions (L, 3) m and their demonstration times (L,) s, strictly increasing.
+        """
+        steps = np.linalg.norm(np.diff(world, axis=0), axis=1)
+        keep = np.concatenate([[True], steps > 1e-9])
+        pts, phase = world[keep], phase[keep]
+        arc = np.concatenate([[0.0], np.cumsum(steps[steps > 1e-9])])  # (L,) strictly rising
+        if len(arc) < 2:
+            return np.repeat(pts[:1], len(member.t), axis=0), np.asarray(member.t, dtype=float)
+        # Where the recording was along the targets: its progress along the path, matched to
+        # the first target the flow produced at that phase.
+        member_arc = interp_monotone(path_progress(member.xy, path), phase, arc)
+        # Every target at the first time the recording got that far; the recording's own
+        # times in between (its dwells).
+        t_targets = interp_monotone(arc, member_arc, member.t)
+        t_all = np.union1d(np.asarray(member.t, dtype=float), t_targets)
+        t_all = t_all[np.concatenate([[True], np.diff(t_all) > 1e-6])]
+        where = np.interp(t_all, member.t, member_arc)
+        pos = np.column_stack([np.interp(where, arc, pts[:, k]) for k in range(3)])
+        return pos, t_all
+
+    def _primitive_grip(self, arm: str, td: NDArray, member: GroupMember) -> NDArray:
+        """Grip commands at demonstration times ``td``: the reference demonstration's, sampled
+        at its full rate, when the policy has it (the primitives replayed are the reference
+        demonstration's own), else the member's recorded states (sparser: >= 1 mm apart)."""
+        if self.reference is not None:
+            return self._reference_grip(arm, td, 0.0)
+        return np.interp(td, member.t, member.gripper)
 
     def _reference_grip(self, arm: str, td: NDArray, default: float) -> NDArray:
         if self.reference is None:
@@ -369,16 +410,57 @@ class SkillPolicy:
 
     def _chunk(
         self, arm: str, a: NDArray, b: NDArray, tau: tuple[float, float],
-        td: tuple[float, float], grip: float,
+        td: tuple[float, float], grip: float, move: NDArray,
     ) -> _Piece:  # fmt: skip
-        """Direct connection from ``a`` to ``b`` (eq. 3) over plan times ``tau``."""
+        """Connection from ``a`` to ``b`` (3,) m over plan times ``tau``, replaying
+        demonstration times ``td``; ``move`` (4, 4): the demonstration's world to the scene's.
+
+        * No recording of the chunk there (or a chord under ``_MIN_CHORD``): the direct
+          connection of eq. 3, eased by minimum jerk over the whole span.
+        * A recording that stays within ``PolicyConfig.chunk_tolerance`` of its chord: the
+          direct connection, advancing along the line as the recorded tip advanced along its
+          chord (projected on it, so tremor adds nothing): it waits where the demonstration
+          waited and moves when it moved.
+        * A recording that strays farther (a motion learning left out of the primitives, such
+          as part of a winding): the recording itself, moved with the stitch, its ends blended
+          onto ``a`` and ``b`` by minimum jerk.
+        """
         span = tau[1] - tau[0]
         n = max(2, int(np.ceil(span * self.config.rate_hz)) + 1)
         s = np.linspace(0.0, 1.0, n)
+        t_demo = td[0] + s * (td[1] - td[0])
         ease = _min_jerk(s)
         pos = a + ease[:, None] * (b - a)
-        t_demo = td[0] + s * (td[1] - td[0])
+        c = self._chunk_section(arm, float(t_demo[0]), float(t_demo[-1]))
+        if c is not None:
+            start, end = np.asarray(c.start, dtype=float), np.asarray(c.end, dtype=float)
+            rec_t = np.asarray(c.t, dtype=float)
+            pts = np.asarray(c.position, dtype=float).reshape(-1, 3)
+            chord = end - start
+            length = float(np.linalg.norm(chord))
+            along = (pts - start) @ chord / max(length, 1e-12) ** 2
+            off = pts - start - np.clip(along, 0.0, 1.0)[:, None] * chord
+            if float(np.linalg.norm(off, axis=1).max()) > self.config.chunk_tolerance:
+                rec = np.column_stack([np.interp(t_demo, rec_t, pts[:, k]) for k in range(3)])
+                rec = rec @ move[:3, :3].T + move[:3, 3]
+                da, db = a - rec[0], b - rec[-1]
+                pos = rec + (1.0 - ease)[:, None] * da + ease[:, None] * db
+            elif length >= _MIN_CHORD:
+                along = np.maximum.accumulate(np.clip(along, 0.0, 1.0))
+                if along[-1] - along[0] >= 0.5:
+                    along = (along - along[0]) / (along[-1] - along[0])  # ends meet the prims
+                    t = np.concatenate([[rec_t[0] - 1.0], rec_t, [rec_t[-1] + 1.0]])
+                    f = np.concatenate([[0.0], along, [1.0]])
+                    pos = a + np.interp(t_demo, t, f)[:, None] * (b - a)
         return _Piece(tau[0] + s * span, pos, self._reference_grip(arm, t_demo, grip), t_demo)
+
+    def _chunk_section(self, arm: str, lo: float, hi: float) -> ChunkSection | None:
+        """The recorded chunk section of ``arm`` overlapping demonstration times ``[lo, hi]``
+        (s) with at least two samples, if any."""
+        for c in self.skill.chunk_sections(arm):
+            if len(c.t) >= 2 and c.t[-1] >= lo and c.t[0] <= hi:
+                return c
+        return None
 
     def _arm(
         self,
@@ -405,8 +487,8 @@ class SkillPolicy:
                 p, transforms[(arm, p.index)], fx, progress
             )
             if pieces and prim.tau[0] <= tau_here:
-                # The previous primitive's particle arrived after this one's demonstrated start
-                # (at most ``tail_time``): start it one target later, never interleaved.
+                # The previous primitive ended after this one's demonstrated start (its speed
+                # was limited): start this one a target later, never interleaved.
                 prim = prim._replace(
                     tau=prim.tau + (tau_here + 1.0 / self.config.rate_hz - prim.tau[0])
                 )
@@ -415,7 +497,7 @@ class SkillPolicy:
             if tau_next > tau_here:
                 pieces.append(
                     self._chunk(arm, here, prim.pos[0], (tau_here, tau_next),
-                                (td_here, p.start_time), g0)
+                                (td_here, p.start_time), g0, move)
                 )  # fmt: skip
                 segments.append(
                     PlannedSegment(
@@ -445,7 +527,9 @@ class SkillPolicy:
         end_pos = lift(chunks[-1].end)
         if end_tau > tau_here:
             g = 0.0 if grip_here is None else grip_here
-            pieces.append(self._chunk(arm, here, end_pos, (tau_here, end_tau), (td_here, last), g))
+            pieces.append(
+                self._chunk(arm, here, end_pos, (tau_here, end_tau), (td_here, last), g, move)
+            )
             segments.append(
                 PlannedSegment(
                     arm, "chunk", len(seq), -1, tau_here, end_tau, "stitch", 0, "line", 0.0
