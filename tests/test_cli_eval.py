@@ -66,3 +66,28 @@ def test_bad_input_exits_2(skill_dir: Path, tmp_path: Path, capsys: pytest.Captu
     assert "robot backend" in capsys.readouterr().err
     assert main(["rollout", str(skill_dir), "--video", str(tmp_path / "v.avi")]) == 2
     assert ".mp4" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_rollout_own_scene_replay(skill_dir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["rollout", str(skill_dir), "--own-scene", "--replay", "--json", *SHORT]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    # No fixtures.json: the demonstrated scene is the nominal stitch, without an obstacle.
+    assert out["scene"]["tissue_pos"] == [0.0, 0.0, 1.0] and out["scene"]["obstacle"] is None
+    assert out["scene"]["start_offset"] == [0.0, 0.0, 0.0]
+
+
+def test_scene_family_flags_are_checked(
+    skill_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    own = ["rollout", str(skill_dir), "--own-scene", "--obstacle", *SHORT]
+    assert main(own) == 2
+    assert "the demonstrated scene has no obstacle" in capsys.readouterr().err
+    bad = ["eval", "--skill", str(skill_dir), "--episodes", "1", "--rot-range", "0", "0", "-1"]
+    assert main(bad) == 2
+    assert "EvalConfig.rot_range" in capsys.readouterr().err
+    bare = tmp_path / "bare"
+    learn_skill([synthetic_demonstration(2).demonstration]).save(bare)
+    assert main(["rollout", str(bare), "--replay", *SHORT]) == 2
+    assert "needs reference.npz" in capsys.readouterr().err

@@ -200,3 +200,27 @@ def test_light_start_poses_are_each_grippers_own_target() -> None:
     want = np.asarray(scene.config.stitch_pos) + np.asarray(scene.config.right_start)
     assert np.allclose(starts["right"][0], want, atol=1e-9)
     assert np.linalg.norm(starts["left"][0] - starts["right"][0]) > 0.02
+
+
+def test_own_scene_and_replay_from_a_skill_folder(small_skill, tmp_path) -> None:
+    import json
+    import shutil
+
+    from surgsim.evaluation import load_policy, own_scene
+    from surgsim.policy import ReplayPolicy
+
+    folder, _, demo = small_skill
+    copy = tmp_path / "skill"
+    shutil.copytree(folder, copy)
+    pos, quat = [0.004, -0.002, 1.0], [0.9971, 0.0, 0.0, -0.0754]
+    (copy / "fixtures.json").write_text(json.dumps({"stitch_pos": pos, "stitch_quat": quat}))
+    spec = own_scene(copy)
+    assert spec.tissue_pos == tuple(pos) and spec.tissue_quat == tuple(quat)
+    assert spec.obstacle is None and spec.start_offset == (0.0, 0.0, 0.0)
+    replay = load_policy(copy, replay=True)
+    assert isinstance(replay, ReplayPolicy)
+    plan = replay.plan(Fixtures(tuple(pos), tuple(quat)))
+    assert np.abs(plan.tracks["left"].position - demo.arms["left"].position).max() < 1e-12
+    (copy / "reference.npz").unlink()
+    with pytest.raises(SurgsimError, match=r"needs reference\.npz"):
+        load_policy(copy, replay=True)

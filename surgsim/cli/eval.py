@@ -48,6 +48,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="fraction of episodes with an obstacle (default 0.5)",
     )
     parser.add_argument(
+        "--pos-range",
+        type=float,
+        nargs=3,
+        default=None,
+        metavar=("X", "Y", "Z"),
+        help="the stitch moves within +-these of the nominal stitch, m (default 0.01 0.01 0.005)",
+    )
+    parser.add_argument(
+        "--rot-range",
+        type=float,
+        nargs=3,
+        default=None,
+        metavar=("RX", "RY", "RZ"),
+        help="the tissue turns within +-these about its x, y, z axes, rad (default 0.1 0.1 0.3)",
+    )
+    parser.add_argument(
+        "--start-offset",
+        type=float,
+        default=None,
+        metavar="M",
+        help="the right gripper starts up to this far from its home, m (default 0.005)",
+    )
+    parser.add_argument(
+        "--replay",
+        action="store_true",
+        help="roll out the skill's reference demonstration (reference.npz) moved rigidly with "
+        "the stitch instead of the skill: the control experiment",
+    )
+    parser.add_argument(
         "--time-limit",
         type=float,
         default=None,
@@ -88,7 +117,15 @@ def run(args: argparse.Namespace) -> int:
 
     if args.out is not None and args.out.exists() and not args.force:
         raise SurgsimError(f"--out: {args.out} exists; pass --force to overwrite it")
+    family = {}
+    if args.pos_range is not None:
+        family["pos_range"] = tuple(args.pos_range)
+    if args.rot_range is not None:
+        family["rot_range"] = tuple(args.rot_range)
+    if args.start_offset is not None:
+        family["start_offset"] = args.start_offset
     config = EvalConfig(
+        **family,
         backend=args.backend,
         target=args.target,
         obstacle_fraction=args.obstacle_fraction,
@@ -104,6 +141,7 @@ def run(args: argparse.Namespace) -> int:
         config=config,
         ray_address=args.ray,
         progress=False if args.no_progress else None,
+        replay=args.replay,
     )
     summary = report.as_dict()
     if args.out is not None:

@@ -24,6 +24,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--obstacle", action="store_true", help="put an obstacle near the tissue")
     parser.add_argument(
+        "--own-scene",
+        action="store_true",
+        help="the scene the skill was demonstrated in (its fixtures.json stitch pose, no "
+        "obstacle, no start offset) instead of a drawn one",
+    )
+    parser.add_argument(
+        "--replay",
+        action="store_true",
+        help="roll out the skill's reference demonstration (reference.npz) moved rigidly with "
+        "the stitch instead of the skill: the control experiment",
+    )
+    parser.add_argument(
         "--backend",
         choices=("robot", "light"),
         default="robot",
@@ -56,7 +68,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from surgsim.errors import SurgsimError
-    from surgsim.evaluation import EvalConfig, draw_episode, load_policy, run_episode
+    from surgsim.evaluation import EvalConfig, draw_episode, load_policy, own_scene, run_episode
 
     if args.seed < 0:
         raise SurgsimError(f"--seed: expected an integer >= 0, got {args.seed}")
@@ -65,7 +77,10 @@ def run(args: argparse.Namespace) -> int:
             raise SurgsimError(f"--video: expected a .mp4 file name, got {args.video}")
         if args.video.exists() and not args.force:
             raise SurgsimError(f"--video: {args.video} exists; pass --force to overwrite it")
-    load_policy(args.skill)  # a bad skill folder fails here, naming the file and field
+    if args.own_scene and args.obstacle:
+        raise SurgsimError("--own-scene and --obstacle: the demonstrated scene has no obstacle")
+    # A bad skill folder fails here, naming the file and field.
+    load_policy(args.skill, replay=args.replay)
     config = EvalConfig(
         backend=args.backend,
         target=args.target,
@@ -74,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
         use_topoly=not args.no_topoly,
         pull_test=not args.no_pull_test,
     )
-    spec = draw_episode(args.seed, 0, config)
+    spec = own_scene(args.skill) if args.own_scene else draw_episode(args.seed, 0, config)
     frames: list = []
     holder: dict = {}
 
@@ -87,7 +102,13 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         result = run_episode(
-            args.skill, args.seed, 0, config, on_frame=on_frame if args.video else None
+            args.skill,
+            args.seed,
+            0,
+            config,
+            on_frame=on_frame if args.video else None,
+            replay=args.replay,
+            spec=spec,
         )
     finally:
         if "renderer" in holder:
@@ -111,9 +132,11 @@ def run(args: argparse.Namespace) -> int:
     else:
         r = result
         verdict = "succeeded" if r.success else f"failed ({r.failure}: {r.message})"
+        what = "replay of the demonstration of" if args.replay else "rollout of"
+        where = "its own scene" if args.own_scene else f"seed {args.seed}"
         print(
-            f"rollout of {args.skill} (seed {args.seed}, "
-            f"{'with' if spec.obstacle else 'no'} obstacle): {verdict}"
+            f"{what} {args.skill} ({where}, {'with' if spec.obstacle else 'no'} obstacle): "
+            f"{verdict}"
         )
         print(
             f"knot: {r.knot_name or 'none'} {r.knot_type}, held {r.held}, "

@@ -13,7 +13,13 @@ from surgsim.evaluation.episodes import NOMINAL_STITCH, EpisodeSpec, draw_episod
 from surgsim.evaluation.pool import evaluate
 from surgsim.evaluation.report import EvalReport, aggregate, wilson_interval
 from surgsim.evaluation.result import FAILURE_CAUSES, EpisodeResult, failure_cause
-from surgsim.evaluation.runner import FIXTURES_NAME, REFERENCE_NAME, load_policy, run_episode
+from surgsim.evaluation.runner import (
+    FIXTURES_NAME,
+    REFERENCE_NAME,
+    load_policy,
+    own_scene,
+    run_episode,
+)
 
 __all__ = [
     "BACKENDS",
@@ -30,6 +36,7 @@ __all__ = [
     "evaluate",
     "failure_cause",
     "load_policy",
+    "own_scene",
     "run_episode",
     "wilson_interval",
 ]

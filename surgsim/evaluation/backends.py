@@ -20,7 +20,7 @@ from surgsim.errors import SurgsimError
 from surgsim.evaluation.config import EvalConfig
 from surgsim.evaluation.episodes import EpisodeSpec
 from surgsim.evaluation.result import EpisodeResult, failure_cause
-from surgsim.policy import Fixtures, PolicyPlan, SkillPolicy
+from surgsim.policy import Fixtures, PolicyPlan, ReplayPolicy, SkillPolicy
 from surgsim.scoring import KnotScoreConfig, SecurityConfig, SutureScore, score_suture
 
 if TYPE_CHECKING:
@@ -108,7 +108,7 @@ def _fixtures(spec: EpisodeSpec, scene_config) -> Fixtures:
 
 
 def run_robot(
-    policy: SkillPolicy,
+    policy: SkillPolicy | ReplayPolicy,
     spec: EpisodeSpec,
     config: EvalConfig,
     on_frame: FrameCallback | None = None,
@@ -220,7 +220,7 @@ def light_start_poses(scene: LightScene) -> dict[str, tuple[np.ndarray, np.ndarr
 
 
 def run_light(
-    policy: SkillPolicy,
+    policy: SkillPolicy | ReplayPolicy,
     spec: EpisodeSpec,
     config: EvalConfig,
     on_frame: FrameCallback | None = None,

@@ -27,12 +27,14 @@ from surgsim.policy import PolicyConfig
 __all__ = ["evaluate"]
 
 
-def _check(skill_dir: str | Path, episodes: int, workers: int, seed: int) -> Path:
+def _check(skill_dir: str | Path, episodes: int, workers: int, seed: int, replay: bool) -> Path:
     for name, value, low in (("episodes", episodes, 1), ("workers", workers, 1), ("seed", seed, 0)):
         if isinstance(value, bool) or not isinstance(value, int) or value < low:
             raise SurgsimError(f"evaluate: {name} must be an integer >= {low}, got {value!r}")
     folder = Path(skill_dir)
-    load_policy(folder)  # fails here, with the file and field, rather than in every worker
+    load_policy(
+        folder, replay=replay
+    )  # fails here, with the file and field, rather than in every worker
     return folder.resolve()
 
 
@@ -45,6 +47,7 @@ def evaluate(
     policy: PolicyConfig | None = None,
     ray_address: str | None = None,
     progress: bool | None = None,
+    replay: bool = False,
 ) -> EvalReport:
     """Roll the skill out in ``episodes`` randomised scenes and aggregate the scores.
 
@@ -58,11 +61,13 @@ def evaluate(
         ray_address: run on the Ray cluster at this address (``"auto"``, ``"ray://host:10001"``)
             instead of local processes; needs ``pip install surgsim[ray]``.
         progress: a tqdm bar (default: when stderr is a terminal).
+        replay: roll out the skill's reference demonstration, moved rigidly with the stitch,
+            instead of the skill (the control experiment; needs ``reference.npz``).
 
     Returns:
         The :class:`EvalReport`.
     """
-    folder = _check(skill_dir, episodes, workers, seed)
+    folder = _check(skill_dir, episodes, workers, seed, replay)
     cfg = EvalConfig() if config is None else config
     show = sys.stderr.isatty() if progress is None else progress
     bar = tqdm(total=episodes, desc="episodes", disable=not show, unit="ep")
@@ -75,15 +80,16 @@ def evaluate(
         bar.set_postfix(success=f"{sum(r.success for r in results)}/{len(results)}")
 
     if ray_address is not None:
-        _run_ray(ray_address, folder, episodes, workers, seed, cfg, policy, done)
+        _run_ray(ray_address, folder, episodes, workers, seed, cfg, policy, replay, done)
     elif workers == 1:
         for i in range(episodes):
-            done(run_episode(folder, seed, i, cfg, policy))
+            done(run_episode(folder, seed, i, cfg, policy, replay=replay))
     else:
         context = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
             futures = [
-                pool.submit(run_episode, folder, seed, i, cfg, policy) for i in range(episodes)
+                pool.submit(run_episode, folder, seed, i, cfg, policy, None, replay)
+                for i in range(episodes)
             ]
             for fut in as_completed(futures):
                 done(fut.result())
@@ -91,6 +97,7 @@ def evaluate(
     settings = {
         "skill": str(skill_dir),
         "reference": (folder / REFERENCE_NAME).is_file(),
+        "replay": replay,
         "config": _plain(dataclasses.asdict(cfg)),
         "policy": None if policy is None else _plain(dataclasses.asdict(policy)),
         "ray": ray_address,
@@ -109,7 +116,7 @@ def _plain(value: object) -> object:
 
 def _run_ray(
     address: str, folder: Path, episodes: int, workers: int, seed: int, cfg: EvalConfig,
-    policy: PolicyConfig | None, done: Callable[[EpisodeResult], None],
+    policy: PolicyConfig | None, replay: bool, done: Callable[[EpisodeResult], None],
 ) -> None:  # fmt: skip
     """The same episodes as Ray tasks, at most ``workers`` in flight; the skill folder must be
     readable at the same path on every node (a shared file system)."""
@@ -126,7 +133,7 @@ def _run_ray(
     next_index = 0
     while next_index < episodes or pending:
         while next_index < episodes and len(pending) < workers:
-            pending.append(remote.remote(folder, seed, next_index, cfg, policy))
+            pending.append(remote.remote(folder, seed, next_index, cfg, policy, None, replay))
             next_index += 1
         ready, pending = ray.wait(pending, num_returns=1)
         done(ray.get(ready[0]))

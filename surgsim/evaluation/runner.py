@@ -9,11 +9,11 @@ from pathlib import Path
 from surgsim.errors import SurgsimError
 from surgsim.evaluation.backends import FrameCallback, failed_result, run_light, run_robot
 from surgsim.evaluation.config import EvalConfig
-from surgsim.evaluation.episodes import draw_episode
+from surgsim.evaluation.episodes import EpisodeSpec, draw_episode
 from surgsim.evaluation.result import EpisodeResult
-from surgsim.policy import PolicyConfig, SkillPolicy
+from surgsim.policy import PolicyConfig, ReplayPolicy, SkillPolicy
 
-__all__ = ["REFERENCE_NAME", "load_policy", "run_episode"]
+__all__ = ["FIXTURES_NAME", "REFERENCE_NAME", "load_policy", "own_scene", "run_episode"]
 
 #: Optional file in a skill folder: the reference demonstration (orientations, chunk grips).
 REFERENCE_NAME = "reference.npz"
@@ -22,10 +22,14 @@ REFERENCE_NAME = "reference.npz"
 FIXTURES_NAME = "fixtures.json"
 
 
-def load_policy(skill_dir: str | Path, policy: PolicyConfig | None = None) -> SkillPolicy:
+def load_policy(
+    skill_dir: str | Path, policy: PolicyConfig | None = None, replay: bool = False
+) -> SkillPolicy | ReplayPolicy:
     """The policy of the skill in folder ``skill_dir``; its ``reference.npz`` (a
     demonstration file) and ``fixtures.json`` (the demonstrated stitch pose, which replaces
-    ``PolicyConfig.source_stitch_*``) are used when present."""
+    ``PolicyConfig.source_stitch_*``) are used when present. ``replay``: the reference
+    demonstration itself moved rigidly with the stitch (:class:`ReplayPolicy`, the control
+    experiment), which needs ``reference.npz``."""
     import dataclasses
     import json
 
@@ -53,13 +57,33 @@ def load_policy(skill_dir: str | Path, policy: PolicyConfig | None = None) -> Sk
             )
         except (TypeError, ValueError) as exc:
             raise SurgsimError(f"{fx_path}: {exc}") from None
+    if replay:
+        if reference is None:
+            raise SurgsimError(f"{folder}: replaying the demonstration needs {REFERENCE_NAME}")
+        return ReplayPolicy(reference, cfg.source_stitch_pos, cfg.source_stitch_quat)
     return SkillPolicy(skill, cfg, reference=reference)
 
 
+def own_scene(skill_dir: str | Path) -> EpisodeSpec:
+    """The scene the skill's reference demonstration was recorded in (``fixtures.json``'s
+    stitch pose; no obstacle, no start offset), as episode 0 of seed 0."""
+    cfg = load_policy(skill_dir).config
+    return EpisodeSpec(
+        index=0,
+        seed=0,
+        tissue_pos=tuple(float(v) for v in cfg.source_stitch_pos),
+        tissue_quat=tuple(float(v) for v in cfg.source_stitch_quat),
+        start_offset=(0.0, 0.0, 0.0),
+        obstacle=None,
+    )
+
+
 @lru_cache(maxsize=4)
-def _cached_policy(skill_dir: str, policy: PolicyConfig | None) -> SkillPolicy:
+def _cached_policy(
+    skill_dir: str, policy: PolicyConfig | None, replay: bool
+) -> SkillPolicy | ReplayPolicy:
     # One policy per worker process: its flows (one per primitive group) are reused.
-    return load_policy(skill_dir, policy)
+    return load_policy(skill_dir, policy, replay)
 
 
 def run_episode(
@@ -69,14 +93,18 @@ def run_episode(
     config: EvalConfig | None = None,
     policy: PolicyConfig | None = None,
     on_frame: FrameCallback | None = None,
+    replay: bool = False,
+    spec: EpisodeSpec | None = None,
 ) -> EpisodeResult:
     """Episode ``index`` of the evaluation seeded ``seed``: the same arguments give the same
     result in any process. Bad input (skill folder, seed) raises SurgsimError; anything that
     goes wrong inside the episode is returned as a failure with its cause. ``on_frame(model,
-    data)`` gets frames at 30 Hz simulated (robot backend)."""
+    data)`` gets frames at 30 Hz simulated (robot backend). ``replay``: roll out the
+    reference demonstration instead of the skill (:func:`load_policy`). ``spec``: this scene
+    instead of the drawn one (e.g. :func:`own_scene`)."""
     cfg = EvalConfig() if config is None else config
-    spec = draw_episode(seed, index, cfg)
-    pol = _cached_policy(str(Path(skill_dir).resolve()), policy)
+    spec = draw_episode(seed, index, cfg) if spec is None else spec
+    pol = _cached_policy(str(Path(skill_dir).resolve()), policy, replay)
     clock = time.perf_counter()
     runner = run_robot if cfg.backend == "robot" else run_light
     if on_frame is not None and cfg.backend != "robot":

@@ -3,6 +3,7 @@
 * :class:`SkillPolicy` -- plans timed per-arm tip targets from a :class:`surgsim.skill.Skill`.
 * :class:`PolicyPlan` / :class:`PlannedSegment` -- what it produces.
 * :class:`PolicyConfig` -- its parameters.
+* :class:`ReplayPolicy` -- a demonstration replayed rigidly at a scene's stitch (the control).
 * :class:`Fixtures` -- a scene's stitch pose and obstacles (``Fixtures.from_scene_config``).
 """
 
@@ -11,6 +12,7 @@ from __future__ import annotations
 from surgsim.policy.config import PolicyConfig
 from surgsim.policy.fixtures import Fixtures, pose_matrix, reanchor
 from surgsim.policy.history import DemonstratedPath, demonstrated_path
+from surgsim.policy.replay import ReplayPolicy
 from surgsim.policy.skill_policy import PlannedSegment, PolicyPlan, SkillPolicy, StartPose
 
 __all__ = [
@@ -19,6 +21,7 @@ __all__ = [
     "PlannedSegment",
     "PolicyConfig",
     "PolicyPlan",
+    "ReplayPolicy",
     "SkillPolicy",
     "StartPose",
     "demonstrated_path",
