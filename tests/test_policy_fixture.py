@@ -76,9 +76,15 @@ def test_winding_follows_the_gripper_wound_about() -> None:
         p = skill.sequence("left")[seg.index]
         if seg.anchor == "gripper:right":
             assert np.ptp(shift, axis=0).max() < 1e-9  # a rigid translation
-            planned = anchored.tracks["right"].position[w].mean(axis=0)
-            demo = policy._history["right"].window(p.start_time, p.end_time).mean(axis=0)
-            assert np.allclose(shift[0], planned - demo, atol=1e-9)
+            # Over the right's targets that replay the winding's demonstrated time, each
+            # against the right's recorded tip at the same demonstrated moment.
+            td = anchored.demo_time["right"]
+            win = (td >= p.start_time) & (td <= p.end_time)
+            hist = policy._history["right"]
+            demo = np.column_stack([np.interp(td[win], hist.t, hist.position[:, k])
+                                    for k in range(3)])  # fmt: skip
+            planned = anchored.tracks["right"].position[win]
+            assert np.allclose(shift[0], (planned - demo).mean(axis=0), atol=1e-9)
             moved |= bool(np.linalg.norm(shift[0]) > 1e-4)
         else:
             assert np.abs(shift).max() < 1e-9

@@ -8,8 +8,10 @@ from surgsim.policy.retime import (
     densify,
     farthest,
     interp_monotone,
+    isotonic,
     limit_speed,
     path_progress,
+    path_progress_fit,
     strictly_increasing,
 )
 
@@ -53,3 +55,27 @@ def test_interp_monotone_densify_farthest() -> None:
     pts = np.array([[0.0, 0.0, 0.0], [0.0, 0.003, 0.0]])
     curve = np.column_stack([np.linspace(0, 1, 11), np.zeros(11), np.zeros(11)])
     assert abs(farthest(pts, curve) - 0.003) < 1e-12
+
+
+def test_isotonic_pools_adjacent_violators() -> None:
+    # Hand-computed: (3, 2) pool to 2.5; (5, 1, 3) pool to 3.
+    assert np.allclose(isotonic(np.array([1.0, 3.0, 2.0, 4.0])), [1.0, 2.5, 2.5, 4.0])
+    assert np.allclose(isotonic(np.array([0.0, 5.0, 1.0, 3.0, 6.0])), [0, 3, 3, 3, 6])
+    y = np.random.default_rng(1).normal(size=200).cumsum()
+    fit = isotonic(y)
+    assert np.all(np.diff(fit) >= 0) and abs(fit.sum() - y.sum()) < 1e-9  # pools keep means
+
+
+def test_path_progress_fit_puts_a_dwell_at_its_mean_place() -> None:
+    # 150 Hz: 10 mm at 20 mm/s, a 2 s dwell at x = 10 mm, 10 mm more; tremor 0.3 mm RMS.
+    path = np.column_stack([np.linspace(0, 0.02, 2001), np.zeros(2001)])
+    x = np.concatenate([np.linspace(0, 0.01, 75), np.full(300, 0.01), np.linspace(0.01, 0.02, 75)])
+    rng = np.random.default_rng(0)
+    pts = np.column_stack([x, np.zeros_like(x)]) + rng.normal(0, 3e-4, (len(x), 2))
+    dwell = slice(100, 350)
+    fit = path_progress_fit(pts, path, window=15)
+    assert np.all(np.diff(fit) >= 0)
+    assert abs(0.02 * fit[dwell].mean() - 0.01) < 1e-4  # the dwell's place, within 0.1 mm
+    # The running maximum of path_progress sits ahead by about two tremor amplitudes.
+    ratchet = path_progress(pts, path)
+    assert 0.02 * ratchet[dwell].mean() - 0.01 > 4e-4

@@ -14,8 +14,10 @@ __all__ = [
     "densify",
     "farthest",
     "interp_monotone",
+    "isotonic",
     "limit_speed",
     "path_progress",
+    "path_progress_fit",
     "strictly_increasing",
 ]
 
@@ -48,6 +50,54 @@ def path_progress(points: NDArray, path: NDArray, reach: float = 0.002) -> NDArr
         last = max(last, i)
         out[k] = s[last] / total
     return out
+
+
+def isotonic(y: NDArray) -> NDArray[np.float64]:
+    """The non-decreasing sequence nearest ``y`` (K,) in least squares (pool adjacent
+    violators): a run that goes back is replaced by its mean."""
+    values: list[float] = []
+    counts: list[int] = []
+    for v in np.asarray(y, dtype=float):
+        values.append(float(v))
+        counts.append(1)
+        while len(values) > 1 and values[-2] > values[-1]:
+            n = counts[-2] + counts[-1]
+            values[-2] = (values[-2] * counts[-2] + values[-1] * counts[-1]) / n
+            counts[-2] = n
+            values.pop()
+            counts.pop()
+    return np.repeat(values, counts)
+
+
+def path_progress_fit(
+    points: NDArray, path: NDArray, reach: float = 0.002, back: float = 0.003, window: int = 1
+) -> NDArray[np.float64]:
+    """Like :func:`path_progress`, for densely sampled ``points`` (K, 2) with tremor: each
+    point's nearest path point is searched from ``back`` (m) behind the farthest point
+    reached so far to ``reach`` (or three steps) ahead of it, and the progress is the
+    least-squares non-decreasing fit of those (:func:`isotonic`). Where the tip dwells, its
+    progress is then that of its mean place, not of the farthest forward its tremor took it
+    (which a running maximum gives: about two tremor amplitudes ahead). The fit is a
+    staircase where tremor runs against the motion; a moving mean over ``window`` points
+    (odd; 1: none) smooths the steps and keeps it non-decreasing."""
+    steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(steps)])
+    total = max(float(s[-1]), 1e-12)
+    raw = np.zeros(len(points))
+    ahead = 0  # the farthest point reached: the window never slides back from it
+    for k, q in enumerate(points):
+        step = 0.0 if k == 0 else float(np.linalg.norm(q - points[k - 1]))
+        hi = max(ahead + 2, int(np.searchsorted(s, s[ahead] + max(3.0 * step, reach), "right")))
+        lo = int(np.searchsorted(s, s[ahead] - back, side="left"))
+        i = lo + int(np.argmin(np.linalg.norm(path[lo:hi] - q, axis=1)))
+        ahead = max(ahead, i)
+        raw[k] = s[i] / total
+    fit = isotonic(raw)
+    if window > 1 and len(fit) > 1:
+        half = window // 2
+        padded = np.concatenate([np.full(half, fit[0]), fit, np.full(half, fit[-1])])
+        fit = np.convolve(padded, np.full(2 * half + 1, 1.0 / (2 * half + 1)), mode="valid")
+    return np.clip(fit, 0.0, 1.0)
 
 
 def limit_speed(tau: NDArray, pos: NDArray, vmax: float) -> NDArray:

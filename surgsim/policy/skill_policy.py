@@ -51,6 +51,7 @@ from surgsim.policy.retime import (
     interp_monotone,
     limit_speed,
     path_progress,
+    path_progress_fit,
 )
 from surgsim.skill import ChunkSection, GroupMember, PrimitiveInstance, Skill
 
@@ -222,11 +223,18 @@ class SkillPolicy:
             if other is None or not self.config.gripper_fixture:
                 continue
             p = self.skill.sequence(arm)[index]
-            seg = next(s for s in built[arm][1] if s.kind == "primitive" and s.index == index)
-            window = (grid >= seg.start) & (grid <= seg.end)
-            planned = sampled[other][0][window].mean(axis=0)
-            demo = self._history[other].window(p.start_time, p.end_time).mean(axis=0)
-            delta = planned - (move[:3, :3] @ demo + move[:3, 3])
+            # Both over the primitive's demonstrated time: the other arm's targets that replay
+            # it (plan time is demonstration time + lead-in, and more where a piece was
+            # delayed), against its recorded tip then.
+            td_other = sampled[other][2]
+            window = (td_other >= p.start_time) & (td_other <= p.end_time)
+            if not window.any():
+                continue
+            hist = self._history[other]
+            at = td_other[window]
+            demo = np.column_stack([np.interp(at, hist.t, hist.position[:, k]) for k in range(3)])
+            lifted = demo @ move[:3, :3].T + move[:3, 3]
+            delta = (sampled[other][0][window] - lifted).mean(axis=0)
             if np.linalg.norm(delta) > 1e-9:
                 transforms[(arm, index)] = _translation(delta) @ transforms[(arm, index)]
                 changed.add(arm)
@@ -344,7 +352,8 @@ class SkillPolicy:
             phase = np.maximum.accumulate(
                 np.clip(phase / max(float(inst.samples.s[-1]), 1e-12), 0.0, 1.0)
             )
-            world, td = self._replay_timing(world, phase, member, inst.path)
+            t_rec, progress_rec = self._recording_progress(p, member, inst.path)
+            world, td = self._replay_timing(world, phase, t_rec, progress_rec)
             tau = self._tau(td)
             grip = self._primitive_grip(p.arm, td, member)
         else:
@@ -357,21 +366,48 @@ class SkillPolicy:
         tau = limit_speed(tau, world, self.config.max_speed)
         return _Piece(tau, world, grip, td), cells, source, deviation
 
+    def _recording_progress(
+        self, p: PrimitiveInstance, member: GroupMember, path: NDArray
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """When the instance's recording went how far along ``path`` (M, 2), canonical
+        frame: times (K,) s and fractions (K,) 0 .. 1, non-decreasing.
+
+        With the reference demonstration (whose sequence the plan replays), its samples at
+        full rate over the member's time, mapped into the canonical frame and fitted by
+        :func:`path_progress_fit`: a dwell's place is its mean, and its last approach is not
+        cut short by the member's 1 mm sample spacing (the left hand's hold of the long end
+        sat 0.8 mm short of the demonstrated one, measured on the scripted knot). Without
+        it, the member's samples (:func:`path_progress`)."""
+        if self.reference is not None and member.demo == self.skill.reference_demo:
+            tr = self.reference.arms[p.arm]
+            keep = (tr.t >= member.t[0] - 1e-9) & (tr.t <= member.t[-1] + 1e-9)
+            if keep.sum() >= 2:
+                local = (
+                    np.linalg.inv(p.transform)
+                    @ np.column_stack([tr.position[keep], np.ones(int(keep.sum()))]).T
+                )
+                xy = local[:2].T / p.scale
+                t = np.asarray(tr.t[keep], dtype=float)
+                # Smooth over one tremor period (8-12 Hz in the scripted and human hands).
+                window = max(1, round(0.1 / max(float(np.median(np.diff(t))), 1e-6)))
+                return t, path_progress_fit(xy, path, window=window | 1)
+        return np.asarray(member.t, dtype=float), path_progress(member.xy, path)
+
     @staticmethod
     def _replay_timing(
-        world: NDArray, phase: NDArray, member: GroupMember, path: NDArray
+        world: NDArray, phase: NDArray, t_rec: NDArray, progress_rec: NDArray
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The flow's targets ``world`` (K, 3) m, produced at flow phases ``phase`` (K,)
-        (fraction of the path, non-decreasing), retimed by the instance's own recording.
+        (fraction of the path, non-decreasing), retimed by the instance's recording: at times
+        ``t_rec`` (R,) s it was ``progress_rec`` (R,) along the path (non-decreasing).
 
-        The recording's progress along the primitive's path (``path`` (M, 2), plane frame;
-        tremor and dwells add none) is matched to the first target of that phase; between
-        them the targets are followed by their arc length (so where the particle moves while
-        the phase stands still, catching up or passing an obstacle, its path is kept). The
-        times are the recording's own samples and the first time each target is reached, so
-        the plan keeps the demonstrated speed profile and every dwell in place: a grip that
-        closes while the tip holds still closes there, at the demonstrated time, not spread
-        over the dwell or cut off at the primitive's end.
+        The recording's progress is matched to the first target of that phase; between them
+        the targets are followed by their arc length (so where the particle moves while the
+        phase stands still, catching up or passing an obstacle, its path is kept). The times
+        are the recording's own and the first time each target is reached, so the plan keeps
+        the demonstrated speed profile and every dwell in place: a grip that closes while the
+        tip holds still closes there, at the demonstrated time, not spread over the dwell or
+        cut off at the primitive's end.
 
         Returns:
             Positions (L, 3) m and their demonstration times (L,) s, strictly increasing.
@@ -381,16 +417,16 @@ class SkillPolicy:
         pts, phase = world[keep], phase[keep]
         arc = np.concatenate([[0.0], np.cumsum(steps[steps > 1e-9])])  # (L,) strictly rising
         if len(arc) < 2:
-            return np.repeat(pts[:1], len(member.t), axis=0), np.asarray(member.t, dtype=float)
+            return np.repeat(pts[:1], len(t_rec), axis=0), np.asarray(t_rec, dtype=float)
         # Where the recording was along the targets: its progress along the path, matched to
         # the first target the flow produced at that phase.
-        member_arc = interp_monotone(path_progress(member.xy, path), phase, arc)
+        rec_arc = interp_monotone(progress_rec, phase, arc)
         # Every target at the first time the recording got that far; the recording's own
         # times in between (its dwells).
-        t_targets = interp_monotone(arc, member_arc, member.t)
-        t_all = np.union1d(np.asarray(member.t, dtype=float), t_targets)
+        t_targets = interp_monotone(arc, rec_arc, t_rec)
+        t_all = np.union1d(np.asarray(t_rec, dtype=float), t_targets)
         t_all = t_all[np.concatenate([[True], np.diff(t_all) > 1e-6])]
-        where = np.interp(t_all, member.t, member_arc)
+        where = np.interp(t_all, t_rec, rec_arc)
         pos = np.column_stack([np.interp(where, arc, pts[:, k]) for k in range(3)])
         return pos, t_all
 
@@ -446,11 +482,21 @@ class SkillPolicy:
                 da, db = a - rec[0], b - rec[-1]
                 pos = rec + (1.0 - ease)[:, None] * da + ease[:, None] * db
             elif length >= _MIN_CHORD:
+                # The recorded fractions of the line between where the demonstration was at
+                # the connection's first and last moment (the neighbouring primitives' ends
+                # as replayed, which need not be the chunk's own ends).
+                hist = self._history[arm]
+                ends = np.array(
+                    [[np.interp(t, hist.t, hist.position[:, k]) for k in range(3)]
+                     for t in (t_demo[0], t_demo[-1])]
+                )  # fmt: skip
+                line = ends[1] - ends[0]
+                along = (pts - ends[0]) @ line / max(float(line @ line), 1e-18)
                 along = np.maximum.accumulate(np.clip(along, 0.0, 1.0))
-                if along[-1] - along[0] >= 0.5:
-                    along = (along - along[0]) / (along[-1] - along[0])  # ends meet the prims
-                    t = np.concatenate([[rec_t[0] - 1.0], rec_t, [rec_t[-1] + 1.0]])
-                    f = np.concatenate([[0.0], along, [1.0]])
+                inner = (rec_t > t_demo[0]) & (rec_t < t_demo[-1])
+                if along[-1] - along[0] >= 0.5 and inner.any():
+                    t = np.concatenate([[t_demo[0]], rec_t[inner], [t_demo[-1]]])
+                    f = np.concatenate([[0.0], along[inner], [1.0]])
                     pos = a + np.interp(t_demo, t, f)[:, None] * (b - a)
         return _Piece(tau[0] + s * span, pos, self._reference_grip(arm, t_demo, grip), t_demo)
 
@@ -497,7 +543,7 @@ class SkillPolicy:
             if tau_next > tau_here:
                 pieces.append(
                     self._chunk(arm, here, prim.pos[0], (tau_here, tau_next),
-                                (td_here, p.start_time), g0, move)
+                                (td_here, float(prim.td[0])), g0, move)
                 )  # fmt: skip
                 segments.append(
                     PlannedSegment(
