@@ -152,3 +152,20 @@ def test_bad_input_is_refused(one_shot) -> None:
         Fixtures(obstacles=("ball",))  # type: ignore[arg-type]
     with pytest.raises(SurgsimError, match="no primitive 99"):
         policy.fixture_of("left", 99)
+
+
+@pytest.mark.slow
+def test_plane_offset_restores_what_the_planes_drop(one_shot) -> None:
+    demo, skill, _, with_offset = one_shot
+    flat = SkillPolicy(skill, PolicyConfig(plane_offset=False), reference=demo).plan()
+
+    def mean_error(plan, arm):
+        tr, rec = plan.tracks[arm], demo.arms[arm]
+        td = plan.demo_time[arm]
+        want = np.column_stack([np.interp(td, rec.t, rec.position[:, k]) for k in range(3)])
+        return float(np.linalg.norm(tr.position - want, axis=1).mean())
+
+    for arm in skill.arms:
+        # The recording's distance from each primitive's plane (tremor, up to the 1 mm
+        # tolerance) is put back: the plan comes nearer the recording.
+        assert mean_error(with_offset, arm) < mean_error(flat, arm)

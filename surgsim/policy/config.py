@@ -43,6 +43,10 @@ class PolicyConfig:
         max_speed: no primitive's targets move faster than this (m/s); where the replayed
             timing would (a stretch the recording's progress skips), it is slowed down. The
             scripted expert moves at up to 0.1 m/s.
+        plane_offset: with the reference demonstration, add back to each primitive its
+            recording's distance from the primitive's plane (smoothed over one tremor period),
+            which the planar model drops: up to the plane tolerance (1 mm), and the scripted
+            knot presents the tail 0.6-0.95 mm off its primitives' planes (measured).
         keep_timing: retime each particle trajectory by its instance's own recording (the
             flow's phase mapped onto the recording at the same fraction of the path), so the
             plan keeps the demonstrated schedule, dwells included, and the arms stay
@@ -62,6 +66,7 @@ class PolicyConfig:
     max_deviation: float = 0.003
     max_speed: float = 0.12
     keep_timing: bool = True
+    plane_offset: bool = True
     chunk_tolerance: float = 0.002
 
     def __post_init__(self) -> None:

@@ -171,6 +171,7 @@ class SkillPolicy:
         self.skill = skill
         self.reference = reference
         self._flows: dict[object, Instantiation] = {}
+        self._smoothed: dict[str, NDArray[np.float64]] = {}
         self._history = {arm: demonstrated_path(skill, arm) for arm in skill.arms}
         self._fixture_arm = {
             (p.arm, p.index): self._find_fixture(p) for arm in skill.arms
@@ -230,9 +231,7 @@ class SkillPolicy:
             window = (td_other >= p.start_time) & (td_other <= p.end_time)
             if not window.any():
                 continue
-            hist = self._history[other]
-            at = td_other[window]
-            demo = np.column_stack([np.interp(at, hist.t, hist.position[:, k]) for k in range(3)])
+            demo = self._recorded(other, td_other[window])
             lifted = demo @ move[:3, :3].T + move[:3, 3]
             delta = (sampled[other][0][window] - lifted).mean(axis=0)
             if np.linalg.norm(delta) > 1e-9:
@@ -352,8 +351,12 @@ class SkillPolicy:
             phase = np.maximum.accumulate(
                 np.clip(phase / max(float(inst.samples.s[-1]), 1e-12), 0.0, 1.0)
             )
-            t_rec, progress_rec = self._recording_progress(p, member, inst.path)
+            t_rec, progress_rec, height = self._recording_progress(p, member, inst.path)
             world, td = self._replay_timing(world, phase, t_rec, progress_rec)
+            if height is not None and self.config.plane_offset:
+                # The planar model drops the recording's distance from its plane (up to the
+                # plane tolerance): put it back, moved with the primitive's frame.
+                world = world + np.interp(td, t_rec, height)[:, None] * transform[:3, 2]
             tau = self._tau(td)
             grip = self._primitive_grip(p.arm, td, member)
         else:
@@ -368,16 +371,18 @@ class SkillPolicy:
 
     def _recording_progress(
         self, p: PrimitiveInstance, member: GroupMember, path: NDArray
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64] | None]:
         """When the instance's recording went how far along ``path`` (M, 2), canonical
-        frame: times (K,) s and fractions (K,) 0 .. 1, non-decreasing.
+        frame: times (K,) s, fractions (K,) 0 .. 1, non-decreasing, and its distance from
+        the primitive's plane (K,) m along the plane's normal (None when unknown).
 
         With the reference demonstration (whose sequence the plan replays), its samples at
         full rate over the member's time, mapped into the canonical frame and fitted by
         :func:`path_progress_fit`: a dwell's place is its mean, and its last approach is not
         cut short by the member's 1 mm sample spacing (the left hand's hold of the long end
-        sat 0.8 mm short of the demonstrated one, measured on the scripted knot). Without
-        it, the member's samples (:func:`path_progress`)."""
+        sat 0.8 mm short of the demonstrated one, measured on the scripted knot); the
+        distance from the plane is smoothed over one tremor period. Without it, the member's
+        samples (:func:`path_progress`), which lie in the plane."""
         if self.reference is not None and member.demo == self.skill.reference_demo:
             tr = self.reference.arms[p.arm]
             keep = (tr.t >= member.t[0] - 1e-9) & (tr.t <= member.t[-1] + 1e-9)
@@ -389,9 +394,14 @@ class SkillPolicy:
                 xy = local[:2].T / p.scale
                 t = np.asarray(tr.t[keep], dtype=float)
                 # Smooth over one tremor period (8-12 Hz in the scripted and human hands).
-                window = max(1, round(0.1 / max(float(np.median(np.diff(t))), 1e-6)))
-                return t, path_progress_fit(xy, path, window=window | 1)
-        return np.asarray(member.t, dtype=float), path_progress(member.xy, path)
+                window = max(1, round(0.1 / max(float(np.median(np.diff(t))), 1e-6))) | 1
+                height = np.convolve(
+                    np.pad(local[2], window // 2, mode="edge"),
+                    np.full(window, 1.0 / window),
+                    mode="valid",
+                )
+                return t, path_progress_fit(xy, path, window=window), height
+        return np.asarray(member.t, dtype=float), path_progress(member.xy, path), None
 
     @staticmethod
     def _replay_timing(
@@ -477,8 +487,7 @@ class SkillPolicy:
             along = (pts - start) @ chord / max(length, 1e-12) ** 2
             off = pts - start - np.clip(along, 0.0, 1.0)[:, None] * chord
             if float(np.linalg.norm(off, axis=1).max()) > self.config.chunk_tolerance:
-                rec = np.column_stack([np.interp(t_demo, rec_t, pts[:, k]) for k in range(3)])
-                rec = rec @ move[:3, :3].T + move[:3, 3]
+                rec = self._recorded(arm, t_demo) @ move[:3, :3].T + move[:3, 3]
                 da, db = a - rec[0], b - rec[-1]
                 pos = rec + (1.0 - ease)[:, None] * da + ease[:, None] * db
             elif length >= _MIN_CHORD:
@@ -499,6 +508,25 @@ class SkillPolicy:
                     f = np.concatenate([[0.0], along[inner], [1.0]])
                     pos = a + np.interp(t_demo, t, f)[:, None] * (b - a)
         return _Piece(tau[0] + s * span, pos, self._reference_grip(arm, t_demo, grip), t_demo)
+
+    def _recorded(self, arm: str, t: NDArray) -> NDArray[np.float64]:
+        """Where ``arm``'s tip was at demonstration times ``t`` (K,) s: (K, 3) m, world of the
+        demonstration. From the reference demonstration at full rate, smoothed over one
+        tremor period, when the policy has it; else from the skill's recorded samples
+        (>= 1 mm apart; inside primitives projected on their planes)."""
+        if self.reference is None:
+            hist = self._history[arm]
+            return np.column_stack([np.interp(t, hist.t, hist.position[:, k]) for k in range(3)])
+        if arm not in self._smoothed:
+            tr = self.reference.arms[arm]
+            window = max(1, round(0.1 / max(float(np.median(np.diff(tr.t))), 1e-6))) | 1
+            kernel = np.full(window, 1.0 / window)
+            self._smoothed[arm] = np.column_stack([
+                np.convolve(np.pad(tr.position[:, k], window // 2, mode="edge"), kernel, "valid")
+                for k in range(3)
+            ])  # fmt: skip
+        tr, pos = self.reference.arms[arm], self._smoothed[arm]
+        return np.column_stack([np.interp(t, tr.t, pos[:, k]) for k in range(3)])
 
     def _chunk_section(self, arm: str, lo: float, hi: float) -> ChunkSection | None:
         """The recorded chunk section of ``arm`` overlapping demonstration times ``[lo, hi]``
