@@ -224,3 +224,26 @@ def test_own_scene_and_replay_from_a_skill_folder(small_skill, tmp_path) -> None
     (copy / "reference.npz").unlink()
     with pytest.raises(SurgsimError, match=r"needs reference\.npz"):
         load_policy(copy, replay=True)
+
+
+def test_policy_file_sets_the_policy_config(small_skill, tmp_path) -> None:
+    import json
+    import shutil
+
+    from surgsim.evaluation import load_policy
+    from surgsim.policy import PolicyConfig
+
+    folder, _, _ = small_skill
+    copy = tmp_path / "skill"
+    shutil.copytree(folder, copy)
+    (copy / "policy.json").write_text(json.dumps({"max_deviation": 0.0005, "lead_in": 0.3}))
+    cfg = load_policy(copy).config
+    assert cfg.max_deviation == 0.0005 and cfg.lead_in == 0.3
+    # An explicit config wins over the file.
+    assert load_policy(copy, PolicyConfig(lead_in=0.1)).config.max_deviation == 0.003
+    (copy / "policy.json").write_text(json.dumps({"max_deviaton": 0.0005}))
+    with pytest.raises(SurgsimError, match=r"policy\.json.*max_deviaton"):
+        load_policy(copy)
+    (copy / "policy.json").write_text(json.dumps({"lead_in": -1}))
+    with pytest.raises(SurgsimError, match=r"PolicyConfig\.lead_in"):
+        load_policy(copy)

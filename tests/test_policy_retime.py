@@ -79,3 +79,20 @@ def test_path_progress_fit_puts_a_dwell_at_its_mean_place() -> None:
     # The running maximum of path_progress sits ahead by about two tremor amplitudes.
     ratchet = path_progress(pts, path)
     assert 0.02 * ratchet[dwell].mean() - 0.01 > 4e-4
+
+
+def test_path_progress_fit_guided_steps_over_a_spur_the_tip_never_took() -> None:
+    # The path runs 10 mm along x, out and back along a 2 mm spur in y, then 10 mm more in x;
+    # the tip goes straight along x (dense, tremor-free).
+    spur = np.column_stack([np.full(21, 0.01), np.linspace(0, 0.002, 21)])
+    path = np.concatenate([
+        np.column_stack([np.linspace(0, 0.01, 101), np.zeros(101)]), spur[1:], spur[::-1][1:],
+        np.column_stack([np.linspace(0.01, 0.02, 101), np.zeros(101)])[1:],
+    ])  # fmt: skip
+    pts = np.column_stack([np.linspace(0, 0.02, 400), np.zeros(400)])
+    stuck = path_progress_fit(pts, path)
+    assert stuck[-1] < 0.5  # the 4 mm of spur are beyond the 2 mm reach: it never gets past
+    # Samples 2 mm apart (learning keeps >= 1 mm) reach three steps ahead and pass it.
+    guide = np.interp(np.arange(400), np.arange(0, 400, 40), path_progress(pts[::40], path))
+    fit = path_progress_fit(pts, path, guide=guide)
+    assert fit[-1] > 0.99 and np.all(np.diff(fit) >= 0)

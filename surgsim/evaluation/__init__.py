@@ -15,6 +15,7 @@ from surgsim.evaluation.report import EvalReport, aggregate, wilson_interval
 from surgsim.evaluation.result import FAILURE_CAUSES, EpisodeResult, failure_cause
 from surgsim.evaluation.runner import (
     FIXTURES_NAME,
+    POLICY_NAME,
     REFERENCE_NAME,
     load_policy,
     own_scene,
@@ -26,6 +27,7 @@ __all__ = [
     "FAILURE_CAUSES",
     "FIXTURES_NAME",
     "NOMINAL_STITCH",
+    "POLICY_NAME",
     "REFERENCE_NAME",
     "EpisodeResult",
     "EpisodeSpec",

@@ -13,10 +13,20 @@ from surgsim.evaluation.episodes import EpisodeSpec, draw_episode
 from surgsim.evaluation.result import EpisodeResult
 from surgsim.policy import PolicyConfig, ReplayPolicy, SkillPolicy
 
-__all__ = ["FIXTURES_NAME", "REFERENCE_NAME", "load_policy", "own_scene", "run_episode"]
+__all__ = [
+    "FIXTURES_NAME",
+    "POLICY_NAME",
+    "REFERENCE_NAME",
+    "load_policy",
+    "own_scene",
+    "run_episode",
+]
 
 #: Optional file in a skill folder: the reference demonstration (orientations, chunk grips).
 REFERENCE_NAME = "reference.npz"
+#: Optional file in a skill folder: PolicyConfig fields the skill is rolled out with, JSON
+#: (e.g. ``{"max_deviation": 0.0005}``; not ``flow``). An explicit ``policy`` argument wins.
+POLICY_NAME = "policy.json"
 #: Optional file in a skill folder: the demonstration's stitch pose, JSON
 #: ``{"stitch_pos": [x, y, z], "stitch_quat": [w, x, y, z]}`` (default: the nominal stitch).
 FIXTURES_NAME = "fixtures.json"
@@ -26,7 +36,8 @@ def load_policy(
     skill_dir: str | Path, policy: PolicyConfig | None = None, replay: bool = False
 ) -> SkillPolicy | ReplayPolicy:
     """The policy of the skill in folder ``skill_dir``; its ``reference.npz`` (a
-    demonstration file) and ``fixtures.json`` (the demonstrated stitch pose, which replaces
+    demonstration file), ``policy.json`` (PolicyConfig fields, unless ``policy`` is given) and
+    ``fixtures.json`` (the demonstrated stitch pose, which replaces
     ``PolicyConfig.source_stitch_*``) are used when present. ``replay``: the reference
     demonstration itself moved rigidly with the stitch (:class:`ReplayPolicy`, the control
     experiment), which needs ``reference.npz``."""
@@ -40,7 +51,7 @@ def load_policy(
     skill = Skill.load(folder)
     ref_path = folder / REFERENCE_NAME
     reference = load_demonstration(ref_path) if ref_path.is_file() else None
-    cfg = PolicyConfig() if policy is None else policy
+    cfg = _policy_file(folder / POLICY_NAME) if policy is None else policy
     fx_path = folder / FIXTURES_NAME
     if fx_path.is_file():
         try:
@@ -62,6 +73,32 @@ def load_policy(
             raise SurgsimError(f"{folder}: replaying the demonstration needs {REFERENCE_NAME}")
         return ReplayPolicy(reference, cfg.source_stitch_pos, cfg.source_stitch_quat)
     return SkillPolicy(skill, cfg, reference=reference)
+
+
+def _policy_file(path: Path) -> PolicyConfig:
+    """The PolicyConfig of a skill folder's ``policy.json`` (defaults when there is none)."""
+    import dataclasses
+    import json
+
+    if not path.is_file():
+        return PolicyConfig()
+    try:
+        values = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise SurgsimError(f"{path}: not a readable JSON file ({exc})") from None
+    names = {f.name for f in dataclasses.fields(PolicyConfig)} - {"flow"}
+    if not isinstance(values, dict) or set(values) - names:
+        unknown = sorted(set(values) - names) if isinstance(values, dict) else values
+        raise SurgsimError(
+            f"{path}: expected a JSON object of PolicyConfig fields {sorted(names)}, got "
+            f"{unknown!r}"
+        )
+    try:
+        return PolicyConfig(
+            **{k: tuple(v) if isinstance(v, list) else v for k, v in values.items()}
+        )
+    except (TypeError, ValueError) as exc:
+        raise SurgsimError(f"{path}: {exc}") from None
 
 
 def own_scene(skill_dir: str | Path) -> EpisodeSpec:

@@ -67,7 +67,7 @@ class PolicyConfig:
     max_speed: float = 0.12
     keep_timing: bool = True
     plane_offset: bool = True
-    chunk_tolerance: float = 0.002
+    chunk_tolerance: float = 0.0005
 
     def __post_init__(self) -> None:
         if not isinstance(self.flow, FlowConfig):

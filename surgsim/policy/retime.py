@@ -70,7 +70,12 @@ def isotonic(y: NDArray) -> NDArray[np.float64]:
 
 
 def path_progress_fit(
-    points: NDArray, path: NDArray, reach: float = 0.002, back: float = 0.003, window: int = 1
+    points: NDArray,
+    path: NDArray,
+    reach: float = 0.002,
+    back: float = 0.003,
+    window: int = 1,
+    guide: NDArray | None = None,
 ) -> NDArray[np.float64]:
     """Like :func:`path_progress`, for densely sampled ``points`` (K, 2) with tremor: each
     point's nearest path point is searched from ``back`` (m) behind the farthest point
@@ -79,7 +84,12 @@ def path_progress_fit(
     progress is then that of its mean place, not of the farthest forward its tremor took it
     (which a running maximum gives: about two tremor amplitudes ahead). The fit is a
     staircase where tremor runs against the motion; a moving mean over ``window`` points
-    (odd; 1: none) smooths the steps and keeps it non-decreasing."""
+    (odd; 1: none) smooths the steps and keeps it non-decreasing.
+
+    ``guide`` (K,): a coarse progress of the same points (e.g. :func:`path_progress` of sparser
+    samples, interpolated), 0 .. 1: the search is then centred on it instead of on the
+    farthest point reached, so a detour of the path that the points do not follow (a
+    smoothing spur at a corner, longer than ``reach``) cannot hold the progress back."""
     steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(steps)])
     total = max(float(s[-1]), 1e-12)
@@ -87,6 +97,8 @@ def path_progress_fit(
     ahead = 0  # the farthest point reached: the window never slides back from it
     for k, q in enumerate(points):
         step = 0.0 if k == 0 else float(np.linalg.norm(q - points[k - 1]))
+        if guide is not None:
+            ahead = int(np.clip(np.searchsorted(s, guide[k] * total), 0, len(s) - 1))
         hi = max(ahead + 2, int(np.searchsorted(s, s[ahead] + max(3.0 * step, reach), "right")))
         lo = int(np.searchsorted(s, s[ahead] - back, side="left"))
         i = lo + int(np.argmin(np.linalg.norm(path[lo:hi] - q, axis=1)))

@@ -400,7 +400,11 @@ class SkillPolicy:
                     np.full(window, 1.0 / window),
                     mode="valid",
                 )
-                return t, path_progress_fit(xy, path, window=window), height
+                # Centred on the members' progress (>= 1 mm apart, a running maximum), which
+                # steps over a spur of the smoothed path at a corner that the tip never took.
+                guide = np.interp(t, member.t, path_progress(member.xy, path))
+                progress = path_progress_fit(xy, path, window=window, guide=guide)
+                return t, progress, height
         return np.asarray(member.t, dtype=float), path_progress(member.xy, path), None
 
     @staticmethod
@@ -477,6 +481,19 @@ class SkillPolicy:
         t_demo = td[0] + s * (td[1] - td[0])
         ease = _min_jerk(s)
         pos = a + ease[:, None] * (b - a)
+        if self.reference is not None:
+            # The reference demonstration at full rate (smoothed over a tremor period).
+            rec = self._recorded(arm, t_demo) @ move[:3, :3].T + move[:3, 3]
+            line = rec[-1] - rec[0]
+            along = (rec - rec[0]) @ line / max(float(line @ line), 1e-18)
+            off = rec - rec[0] - np.clip(along, 0.0, 1.0)[:, None] * line
+            if float(np.linalg.norm(off, axis=1).max()) > self.config.chunk_tolerance:
+                pos = rec + (1.0 - ease)[:, None] * (a - rec[0]) + ease[:, None] * (b - rec[-1])
+            elif float(np.linalg.norm(line)) >= _MIN_CHORD:
+                f = np.maximum.accumulate(np.clip(along, 0.0, 1.0))
+                f = (f - f[0]) / max(float(f[-1] - f[0]), 1e-12)
+                pos = a + f[:, None] * (b - a)
+            return _Piece(tau[0] + s * span, pos, self._reference_grip(arm, t_demo, grip), t_demo)
         c = self._chunk_section(arm, float(t_demo[0]), float(t_demo[-1]))
         if c is not None:
             start, end = np.asarray(c.start, dtype=float), np.asarray(c.end, dtype=float)
