@@ -117,3 +117,19 @@ def test_plan_starts_where_the_grippers_are_and_first_grasp_takes_the_long_end()
     assert held.vertex > scene.suture.held_vertices[-1]  # on the long end
     assert "needle" not in [k for _, side, k in result.grasp_log if side == "left"][-1:]
     assert not result.unstable
+
+
+def test_light_scene_endoscope_sees_the_stitch_in_both_eyes() -> None:
+    from surgsim.render import FrameRenderer
+
+    scene = LightScene()
+    with FrameRenderer(scene.model, "stereo", width=160, height=120, shadows=False) as r:
+        pair = r.render(scene.data)
+    assert pair.shape == (120, 320, 3)
+    left, right = pair[:, :160].astype(float), pair[:, 160:].astype(float)
+    # The blue thread crosses the middle of each eye (the stitch is in view), and the two eyes,
+    # 5 mm apart, do not see the same image.
+    for eye in (left, right):
+        blue = (eye[..., 2] > eye[..., 0] + 40) & (eye[..., 2] > 80)
+        assert blue[40:80, 40:120].sum() > 20
+    assert np.abs(left - right).mean() > 0.5

@@ -17,6 +17,8 @@
 
   <worldbody>
     <camera name="overview" quat="0.911216 0.41193 0 0" pos="0 -0.16 1.14"/>
+    <camera name="endoscope_left" quat="0.953652 0.300913 0 0" pos="-0.0025 -0.046 1.066" fovy="40"/>
+    <camera name="endoscope_right" quat="0.953652 0.300913 0 0" pos="0.0025 -0.046 1.066" fovy="40"/>
     <light name="top" pos="0 -0.3 1.6" dir="0 0.410365 -0.911922"/>
     <body name="tissue" pos="0 0 1">
       <geom name="tissue_pad" size="0.07 0.06 0.005" pos="0 0 -0.005" type="box" contype="2" conaffinity="3" friction="0.3" rgba="0.85 0.55 0.5 1"/>

@@ -208,6 +208,15 @@ def build_light_spec(config: LightConfig | None = None) -> tuple[mujoco.MjSpec, 
     spec.worldbody.add_camera(
         name="overview", pos=stitch + np.array([0.0, -0.16, 0.14]), xyaxes=[1, 0, 0, 0, 0.66, 0.75]
     )
+    # A stereo endoscope (eyes 5 mm apart, as the full scene's) 8 cm from the stitch, looking
+    # down at it at 35 deg from vertical, so videos of both scenes show the same views.
+    for eye, dx in (("left", -0.0025), ("right", 0.0025)):
+        spec.worldbody.add_camera(
+            name=f"endoscope_{eye}",
+            pos=stitch + np.array([dx, -0.046, 0.066]),
+            xyaxes=[1, 0, 0, 0, 0.819, 0.574],
+            fovy=40.0,
+        )
     tissue = spec.worldbody.add_body(name="tissue", pos=stitch, quat=quat)
     ct, ca = TISSUE_CONTACT
     tissue.add_geom(
