@@ -7,8 +7,9 @@ Everything goes through the ``surgsim`` CLI, so the skill's README can list the 
    ``record.json`` says which tied the square knot and held the pull test.
 2. ``surgsim learn`` on the successful demonstrations only: the skill (``OUT``), and a one-shot
    skill from the first success alone (``WORK/one_shot``). Each skill folder gets the
-   demonstration its sequence replays (``reference.npz``: orientations, grips between
-   primitives) and that demonstration's stitch pose (``fixtures.json``).
+   demonstration its sequence replays (``reference.npz``: orientations, grips, timing), that
+   demonstration's stitch pose (``fixtures.json``) and the policy parameters
+   (``policy.json``).
 3. Checks in each skill's own scene (``surgsim rollout --backend light --own-scene``): the
    reference demonstration replayed (the control: it must tie as when recorded) and the skill.
 4. With ``--eval N``: ``surgsim eval --backend light`` over N randomised episodes, for the
@@ -54,9 +55,17 @@ def _surgsim(args: list[str], log: list[str], capture: bool = True) -> str:
     return done.stdout or ""
 
 
+#: PolicyConfig fields the knot skills are rolled out with (``policy.json``): every primitive
+#: follows its flow's preset path, since the flow's particle strays by up to the default 3 mm
+#: and the knot is lost by less.
+KNOT_POLICY = {"max_deviation": 0.0005}
+
+
 def _finish_skill(folder: Path, demos: list[dict]) -> dict:
-    """Put the reference demonstration and its stitch pose into a learned skill folder."""
+    """Put the reference demonstration, its stitch pose and the policy parameters into a
+    learned skill folder."""
     skill = json.loads((folder / "skill.json").read_text())
+    (folder / "policy.json").write_text(json.dumps(KNOT_POLICY, indent=1) + "\n")
     ref = demos[int(skill["reference_demo"])]
     shutil.copyfile(ref["file"], folder / "reference.npz")
     fixtures = {"stitch_pos": ref["tissue_pos"], "stitch_quat": ref["tissue_quat"]}
@@ -64,16 +73,40 @@ def _finish_skill(folder: Path, demos: list[dict]) -> dict:
     return ref
 
 
-def _own_scene(folder: Path, replay: bool, log: list[str]) -> dict:
+#: ``surgsim eval`` flags of the scene families: ``issue``, the evaluation's defaults (stitch
+#: +-1 cm, tissue tilted and turned by up to 0.1/0.1/0.3 rad, the right gripper started up to
+#: 5 mm off, a ball near the tissue in every other episode); ``demos``, the family the
+#: demonstrations were recorded in (stitch +-5 mm in the tissue plane, turned by up to 25 deg
+#: about its normal, nothing else).
+FAMILIES = {
+    "issue": [],
+    "demos": ["--pos-range", "0.005", "0.005", "0", "--rot-range", "0", "0", "0.4363",
+              "--start-offset", "0", "--obstacle-fraction", "0"],
+}  # fmt: skip
+
+
+def _step(args: list[str], log: list[str], cache: Path, reuse: bool, key: str | None) -> dict:
+    """``surgsim ARGS --json``'s result (its ``key`` entry, or all), kept in ``cache``; with
+    ``reuse`` an earlier one is read back (the command is listed all the same)."""
+    if reuse and cache.is_file():
+        log.append("surgsim " + " ".join(shlex.quote(a) for a in args))
+        print(f"(reusing {cache} for {log[-1]})", flush=True)
+        return json.loads(cache.read_text())
+    out = json.loads(_surgsim(args, log))
+    result = out if key is None else out[key]
+    cache.write_text(json.dumps(result, indent=1) + "\n")
+    return result
+
+
+def _own_scene(folder: Path, replay: bool) -> list[str]:
     args = ["rollout", str(folder), "--backend", "light", "--own-scene", "--json"]
-    out = _surgsim([*args, "--replay"] if replay else args, log)
-    return json.loads(out)["result"]
+    return [*args, "--replay"] if replay else args
 
 
-def _eval(folder: Path, episodes: int, seed: int, out: Path, log: list[str]) -> dict:
+def _eval(folder: Path, episodes: int, seed: int, family: str, replay: bool) -> list[str]:
     args = ["eval", "--skill", str(folder), "--backend", "light", "--episodes", str(episodes)]
-    args += ["--seed", str(seed), "--json", "--no-progress", "--out", str(out), "--force"]
-    return json.loads(_surgsim(args, log))
+    args += ["--seed", str(seed), *FAMILIES[family], "--json", "--no-progress"]
+    return [*args, "--replay"] if replay else args
 
 
 def _verdict(result: dict) -> str:
@@ -99,28 +132,47 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("skills/knot"), help="skill folder")
     parser.add_argument("--work", type=Path, default=Path("out/knot_skill"), help="work folder")
     parser.add_argument("--config", type=Path, default=None, help="LearningConfig JSON")
-    parser.add_argument("--reuse", action="store_true", help="reuse WORK/demos if recorded")
+    parser.add_argument(
+        "--reuse",
+        action="store_true",
+        help="reuse what WORK holds from an earlier run (recordings, checks, evaluations)",
+    )
     parser.add_argument("--no-checks", action="store_true", help="skip the own-scene rollouts")
-    parser.add_argument("--eval", type=int, default=0, help="eval episodes of the skill (0)")
-    parser.add_argument("--eval-one-shot", type=int, default=0, help="... of the one-shot skill")
+    parser.add_argument(
+        "--eval", type=int, default=0, help="eval episodes of the skill, issue's family (0)"
+    )
+    parser.add_argument(
+        "--eval-demos", type=int, default=0, help="... of the skill, demonstrations' family"
+    )
+    parser.add_argument(
+        "--eval-one-shot", type=int, default=0, help="... of the one-shot skill, demos' family"
+    )
+    parser.add_argument(
+        "--eval-replay",
+        type=int,
+        default=0,
+        help="... of the skill's reference demonstration replayed, demos' family (the control)",
+    )
     parser.add_argument("--eval-seed", type=int, default=0, help="eval seed (0)")
     parser.add_argument("--force", action="store_true", help="overwrite OUT and WORK")
     args = parser.parse_args(argv)
     if args.episodes < 1 or args.first < 0:
         parser.error("--episodes must be >= 1 and --first >= 0")
     for folder in (args.out, args.work):
-        if folder.exists() and any(folder.iterdir()) and not args.force:
+        if folder.exists() and any(folder.iterdir()) and not (args.force or args.reuse):
             parser.error(f"{folder} exists and is not empty; pass --force to overwrite")
     clock = time.perf_counter()
     log: list[str] = []
     demos_dir = args.work / "demos"
     record = demos_dir / "record.json"
-    if not (args.reuse and record.is_file()):
-        _surgsim(
-            ["record", "--scene", "light", "--episodes", str(args.episodes), "--seed",
-             str(args.first), "--out", str(demos_dir), "--no-progress", "--force"],
-            log, capture=False,
-        )  # fmt: skip
+    record_args = ["record", "--scene", "light", "--episodes", str(args.episodes),
+                   "--seed", str(args.first), "--out", str(demos_dir), "--no-progress",
+                   "--force"]  # fmt: skip
+    if args.reuse and record.is_file():
+        log.append("surgsim " + " ".join(record_args))
+        print(f"(reusing {record})", flush=True)
+    else:
+        _surgsim(record_args, log, capture=False)
     summary = json.loads(record.read_text())
     episodes = summary["per_episode"]
     good = [e for e in episodes if e["success"]]
@@ -132,25 +184,36 @@ def main(argv: list[str] | None = None) -> int:
     _surgsim(["learn", good[0]["file"], "--out", str(one_shot), "--force", *config], log)
     one_ref = _finish_skill(one_shot, good[:1])
     if args.out.exists():
-        shutil.rmtree(args.out)
-    _surgsim(["learn", *[e["file"] for e in good], "--out", str(args.out), *config], log)
+        shutil.rmtree(args.out)  # no stale files of an earlier skill
+    _surgsim(["learn", *[e["file"] for e in good], "--out", str(args.out), "--force", *config], log)
     ref = _finish_skill(args.out, good)
     checks: dict[str, dict] = {}
+    work = args.work
     if not args.no_checks:
-        checks["one-shot skill: its reference demonstration replayed"] = _own_scene(
-            one_shot, True, log
-        )
-        checks["one-shot skill"] = _own_scene(one_shot, False, log)
-        if ref["seed"] != one_ref["seed"]:
-            checks["skill: its reference demonstration replayed"] = _own_scene(args.out, True, log)
-        checks["skill"] = _own_scene(args.out, False, log)
+        runs = [
+            ("one-shot skill: its reference demonstration replayed", one_shot, True),
+            ("one-shot skill", one_shot, False),
+            ("skill: its reference demonstration replayed", args.out, True),
+            ("skill", args.out, False),
+        ]
+        if ref["seed"] == one_ref["seed"]:
+            runs.pop(2)  # the same demonstration as the one-shot skill's
+        for k, (name, folder, replay) in enumerate(runs):
+            cache = work / f"check_{k}.json"
+            checks[name] = _step(_own_scene(folder, replay), log, cache, args.reuse, "result")
     evals: dict[str, dict] = {}
-    if args.eval:
-        evals["skill"] = _eval(args.out, args.eval, args.eval_seed, args.work / "eval.json", log)
-    if args.eval_one_shot:
-        evals["one-shot skill"] = _eval(
-            one_shot, args.eval_one_shot, args.eval_seed, args.work / "eval_one_shot.json", log
-        )
+    plan = [
+        ("skill", args.out, args.eval, "issue", False),
+        ("skill, demonstrations' family", args.out, args.eval_demos, "demos", False),
+        ("one-shot skill, demonstrations' family", one_shot, args.eval_one_shot, "demos", False),
+        ("reference demonstration replayed, demonstrations' family", args.out, args.eval_replay,
+         "demos", True),
+    ]  # fmt: skip
+    for k, (name, folder, n, family, replay) in enumerate(plan):
+        if n:
+            cmd = _eval(folder, n, args.eval_seed, family, replay)
+            cache = work / f"eval_{k}_{family}_{n}.json"
+            evals[name] = _step(cmd, log, cache, args.reuse, None)
     _write_readme(args, summary, good, ref, one_ref, checks, evals, log)
     report = {
         "recorded": len(episodes),
@@ -172,7 +235,8 @@ def _write_readme(
     args: argparse.Namespace, summary: dict, good: list[dict], ref: dict, one_ref: dict,
     checks: dict[str, dict], evals: dict[str, dict], log: list[str],
 ) -> None:  # fmt: skip
-    seeds = f"{args.first}..{args.first + args.episodes - 1}"
+    recorded = [e["seed"] for e in summary["per_episode"]]
+    seeds = f"{min(recorded)}..{max(recorded)}" if len(recorded) > 1 else str(recorded[0])
     knots = ", ".join(f"{k} {v}" for k, v in summary["knots"].items())
     lines = [
         "# knot: the square knot learned from scripted light-scene demonstrations",
@@ -191,7 +255,7 @@ def _write_readme(
         f"- Learned from those {len(good)} (seeds {', '.join(str(e['seed']) for e in good)}) "
         f"with `surgsim learn` ({'default LearningConfig' if args.config is None else args.config}"
         f"); the policy replays the sequence of seed {ref['seed']}, whose plan is "
-        "`reference.npz` and stitch pose `fixtures.json`.",
+        f"`reference.npz` and stitch pose `fixtures.json`; `policy.json` = {KNOT_POLICY}.",
         f"- The one-shot skill (`{args.work / 'one_shot'}`, not shipped) is learned from seed "
         f"{one_ref['seed']} alone.",
         "",
