@@ -61,9 +61,13 @@ def test_bad_input_exits_2(skill_dir: Path, tmp_path: Path, capsys: pytest.Captu
     assert "episodes must be an integer >= 1" in capsys.readouterr().err
     assert main(["eval", "--skill", str(skill_dir), "--episodes", "1", "--ray", "auto"]) == 2
     assert "pip install surgsim[ray]" in capsys.readouterr().err
+    # The light backend films too; an existing video is kept without --force.
     video = ["rollout", str(skill_dir), "--video", str(tmp_path / "v.mp4"), *SHORT]
+    assert main(video) == 0
+    assert (tmp_path / "v.mp4").stat().st_size > 1000
+    capsys.readouterr()
     assert main(video) == 2
-    assert "robot backend" in capsys.readouterr().err
+    assert "--force" in capsys.readouterr().err
     assert main(["rollout", str(skill_dir), "--video", str(tmp_path / "v.avi")]) == 2
     assert ".mp4" in capsys.readouterr().err
 

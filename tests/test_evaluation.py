@@ -247,3 +247,13 @@ def test_policy_file_sets_the_policy_config(small_skill, tmp_path) -> None:
     (copy / "policy.json").write_text(json.dumps({"lead_in": -1}))
     with pytest.raises(SurgsimError, match=r"PolicyConfig\.lead_in"):
         load_policy(copy)
+
+
+def test_light_episode_films_at_30_frames_per_simulated_second(small_skill) -> None:
+    folder, _, _ = small_skill
+    frames: list[float] = []
+    res = run_episode(folder, 3, 0, SHORT, on_frame=lambda m, d: frames.append(float(d.time)))
+    assert res.failure != "plan"
+    # The 0.3 s of plan and the 0.05 s of settling, one frame every 1/30 s from the first step.
+    assert len(frames) == pytest.approx((0.3 + 0.05) * 30, abs=2)
+    assert np.allclose(np.diff(frames)[: len(frames) // 2], 1 / 30, atol=2e-3)

@@ -54,7 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         default=None,
         metavar="FILE.mp4",
-        help="film the overview camera at 30 frames/s (robot backend)",
+        help="film the overview camera at 30 frames/s",
     )
     parser.add_argument("--force", action="store_true", help="overwrite --video")
     parser.add_argument("--no-pull-test", action="store_true", help="skip the security pull test")

@@ -227,16 +227,16 @@ def run_light(
 ) -> EpisodeResult:
     """The episode in the light scene (mocap grippers, :mod:`surgsim.tasks.mocap`).
 
-    The light scene has no robots, ribcage or obstacle bodies, and its mocap executor has no
-    per-step hook: the peak forces are NaN and the obstacle only shapes the plan.
+    The light scene has no robots, ribcage or obstacle bodies: the peak forces are NaN and the
+    obstacle only shapes the plan. ``on_frame(model, data)`` is called at 30 simulated frames
+    per second through the plan and the settling with open jaws (the pull test runs on a copy
+    of the state and is not filmed).
     """
     from surgsim.flow import Sphere
     from surgsim.policy.fixtures import quat_wxyz_to_matrix
     from surgsim.sim.light import LightConfig, LightScene
     from surgsim.tasks.mocap import execute_plan, rest
 
-    if on_frame is not None:
-        raise SurgsimError("episode: frames (video) need the robot backend")
     clock = time.perf_counter()
     turn = quat_wxyz_to_matrix(spec.tissue_quat)
     home = np.asarray(LightConfig().right_start)
@@ -258,10 +258,21 @@ def run_light(
         tracks = cut_plan(plan, config.time_limit)
     except SurgsimError as exc:
         return failed_result(spec, "plan", str(exc), clock)
-    run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False)
+    every = max(1, round(1.0 / (30.0 * model.opt.timestep)))  # steps per video frame
+
+    def film(k: int) -> None:
+        if on_frame is not None and k % every == 0:
+            on_frame(model, data)
+
+    run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False, on_step=film)
     for side, (pos, quat) in light_start_poses(scene).items():
         scene.set_gripper(side, pos, quat, 1.0)  # open where they are
-    rest(scene, config.settle)
+    if on_frame is None:
+        rest(scene, config.settle)
+    else:
+        for k in range(round(config.settle / model.opt.timestep)):
+            scene.step()
+            film(k)
     if _unstable(data):
         return failed_result(spec, "unstable", _unstable(data), clock)
     security = SecurityConfig() if config.pull_test else None

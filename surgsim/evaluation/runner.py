@@ -136,7 +136,7 @@ def run_episode(
     """Episode ``index`` of the evaluation seeded ``seed``: the same arguments give the same
     result in any process. Bad input (skill folder, seed) raises SurgsimError; anything that
     goes wrong inside the episode is returned as a failure with its cause. ``on_frame(model,
-    data)`` gets frames at 30 Hz simulated (robot backend). ``replay``: roll out the
+    data)`` gets frames at 30 Hz simulated. ``replay``: roll out the
     reference demonstration instead of the skill (:func:`load_policy`). ``spec``: this scene
     instead of the drawn one (e.g. :func:`own_scene`)."""
     cfg = EvalConfig() if config is None else config
@@ -144,8 +144,6 @@ def run_episode(
     pol = _cached_policy(str(Path(skill_dir).resolve()), policy, replay)
     clock = time.perf_counter()
     runner = run_robot if cfg.backend == "robot" else run_light
-    if on_frame is not None and cfg.backend != "robot":
-        raise SurgsimError("run_episode: frames (video) need the robot backend")
     try:
         return runner(pol, spec, cfg, on_frame)
     except Exception as exc:
