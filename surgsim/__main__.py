@@ -4,4 +4,6 @@ import sys
 
 from surgsim.cli import main
 
-sys.exit(main())
+# Guarded: worker processes started by "spawn" import this module as __mp_main__.
+if __name__ == "__main__":
+    sys.exit(main())

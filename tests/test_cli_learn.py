@@ -86,11 +86,11 @@ def test_learn_bad_file_exits_2_without_traceback(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_demo_writes_everything_and_refuses_to_overwrite(
+def test_synthetic_demo_writes_everything_and_refuses_to_overwrite(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "out"
-    assert main(["demo", "--out", str(out), "--demos", "2", "--json"]) == 0
+    assert main(["demo", "--synthetic", "--out", str(out), "--demos", "2", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert Path(report["plot"]).is_file()
     assert len(report["demonstration_files"]) == 2
@@ -98,9 +98,9 @@ def test_demo_writes_everything_and_refuses_to_overwrite(
     # The winding loop replayed through the flow stays on its merged primitive.
     assert (out / "flow.png").is_file()
     assert report["flow"]["path_deviation_mean_mm"] < 1.0
-    assert main(["demo", "--out", str(out), "--demos", "2"]) == 2
+    assert main(["demo", "--synthetic", "--out", str(out), "--demos", "2"]) == 2
     assert "--force" in capsys.readouterr().err
-    assert main(["demo", "--out", str(out), "--demos", "2", "--force"]) == 0
+    assert main(["demo", "--synthetic", "--out", str(out), "--demos", "2", "--force"]) == 0
 
 
 def test_learn_config_file(
@@ -145,3 +145,21 @@ def test_demo_scripted_bad_video_arguments_exit_2(
     (tmp_path / "v.mp4").write_bytes(b"")
     assert main(["demo", "--scripted", "--video", str(tmp_path / "v.mp4")]) == 2
     assert "--force" in capsys.readouterr().err
+
+
+def test_knot_demo_bad_arguments_exit_2_before_any_work(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main(["demo", "--out", str(out), "--demo-seeds", "8,x"]) == 2
+    assert "--demo-seeds" in capsys.readouterr().err
+    assert main(["demo", "--out", str(out), "--workers", "0"]) == 2
+    assert "workers" in capsys.readouterr().err
+    assert main(["demo", "--synthetic", "--scripted"]) == 2
+    assert "choose one" in capsys.readouterr().err
+    # Earlier output is never overwritten without --force, and nothing runs.
+    (out / "demos").mkdir(parents=True)
+    (out / "demo.json").write_text("{}")
+    assert main(["demo", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert (out / "demo.json").read_text() == "{}"

@@ -1,7 +1,13 @@
-"""``surgsim demo``: run what exists of the pipeline on shipped defaults.
+"""``surgsim demo``: the main job, on defaults shipped in the repo.
 
-Default, until the learned-knot demo exists: synthetic demonstrations (fixed seed) -> learned
-skill -> Fig. 5 plot and a JSON report, all under ``--out``.
+Default (``make demo``): the whole loop in the light scene (:func:`surgsim.pipeline.knot_demo`):
+the scripted expert ties the square knot for a few seeds, the skill is learned from the
+demonstrations that tied and held, rolled out through the flow in a new randomised scene with
+an obstacle, filmed (stereo endoscope above the overview) and scored; video, plots and a JSON
+report go under ``--out``.
+
+``--synthetic``: the learning pipeline alone on synthetic demonstrations (fixed seed) ->
+learned skill -> Fig. 5 and a flow-field plot and a JSON report.
 
 ``--scripted``: the scripted square knot tied by the robots in the default scene, through the
 operational-space controllers (``surgsim.tasks.robot``); writes a video (the endoscope's stereo
@@ -16,7 +22,7 @@ import sys
 from pathlib import Path
 
 COMMAND = "demo"
-HELP = "run the pipeline that exists on shipped defaults (synthetic demos -> skill -> plot)"
+HELP = "the main job: record the scripted knot, learn it, roll it out in a new scene, film it"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,6 +37,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--demos", type=int, default=5, help="how many demonstrations (5)")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
+    parser.add_argument(
+        "--demo-seeds",
+        default="8,11",
+        help="seeds of the scripted demonstrations, comma-separated (8,11: seeds that tie)",
+    )
+    parser.add_argument(
+        "--scene-seed", type=int, default=1, help="seed of the new scene the skill is rolled out in"
+    )
+    parser.add_argument("--workers", type=int, default=2, help="processes recording demos (2)")
+    parser.add_argument(
+        "--synthetic",
+        action="store_true",
+        help="only the learning pipeline, on synthetic demonstrations (--seed, --demos)",
+    )
     parser.add_argument(
         "--scripted",
         action="store_true",
@@ -51,14 +71,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from surgsim.errors import SurgsimError
 
+    if args.scripted and args.synthetic:
+        raise SurgsimError("--scripted and --synthetic: choose one")
     if args.scripted:
         return _run_scripted(args)
     if args.video is not None:
         raise SurgsimError("--video: only with --scripted")
+    if not args.synthetic:
+        return _run_knot(args)
     from surgsim.cli.learn import print_table, summary
     from surgsim.demonstration import save_demonstration
     from surgsim.demonstration.synthetic import synthetic_demonstrations
     from surgsim.learning import learn
+    from surgsim.pipeline import most_winding_group, plot_flow_of
     from surgsim.plots.learning import plot_learning
 
     if args.demos < 1:
@@ -89,66 +114,20 @@ def run(args: argparse.Namespace) -> int:
     plot_learning(result, plot_path, force=args.force)
     print(f"   plot written to {plot_path}", file=log)
     report["plot"] = str(plot_path)
-    winding = _most_winding_group(result.skill)
+    winding = most_winding_group(result.skill)
     print(
         f"4. replaying group {winding} (the winding loop) as a 2D flow (paper Fig. 7) ...", file=log
     )
-    report["flow"] = _plot_flow(result.skill, winding, flow_path)
+    report["flow"] = plot_flow_of(result.skill, winding, flow_path)
     print(f"   flow field written to {flow_path}", file=log)
     report["demonstration_files"] = [str(p) for p in demo_paths]
     report["seed"] = args.seed
     report_path.parent.mkdir(parents=True, exist_ok=True)
     report_path.write_text(json.dumps(report, indent=1) + "\n")
     print(f"5. report written to {report_path}", file=log)
-    print(
-        "   (the knot on the robots joins this demo once the scripted square knot ties)", file=log
-    )
     if args.json:
         print(json.dumps(report, indent=1))
     return 0
-
-
-def _most_winding_group(skill: object) -> int:
-    """Id of the group whose merged path turns the most (total absolute heading change)."""
-    import numpy as np
-
-    def turning(path: np.ndarray) -> float:
-        d = np.diff(path, axis=0)
-        heading = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
-        return float(np.abs(np.diff(heading)).sum())
-
-    return max(skill.groups, key=lambda g: turning(g.path)).id  # type: ignore[attr-defined]
-
-
-def _plot_flow(skill: object, group_id: int, out: Path) -> dict[str, float]:
-    """Instantiate one group as a flow, draw its field mid-way (Fig. 7); return its figures."""
-    import numpy as np
-
-    from surgsim.flow import instantiate_group
-    from surgsim.plots.flow import plot_flow
-
-    group = skill.groups[group_id]  # type: ignore[attr-defined]
-    instance = next(
-        (p for arm in skill.arms for p in skill.sequence(arm) if p.group == group_id),  # type: ignore[attr-defined]
-        None,
-    )
-    inst = instantiate_group(group, instance)
-    traj = inst.trajectory()
-    n = inst.samples.xy.shape[0]
-    angles = np.linspace(0.0, 2 * np.pi, 6, endpoint=False)
-    starts = [inst.samples.xy[0] + 0.005 * np.array([np.cos(a), np.sin(a)]) for a in angles]
-    extra = [inst.trajectory(start=s) for s in starts]
-    plot_flow(inst, traj, n // 2, out, path=group.path, starts=starts, extra=extra)
-    # Distance of the replayed particle path from the merged primitive (mm).
-    d = np.linalg.norm(traj.xy[:, None, :] - group.path[None, :, :], axis=2).min(axis=1)
-    return {
-        "group": group_id,
-        "samples": int(n),
-        "instantiate_wall_s": float(inst.seconds),
-        "trajectory_s": float(traj.t[-1] - traj.t[0]),
-        "path_deviation_mean_mm": float(d.mean() * 1e3),
-        "path_deviation_max_mm": float(d.max() * 1e3),
-    }
 
 
 #: Video layout of ``--scripted``: each endoscope eye at this size, the overview twice as large.
@@ -221,6 +200,25 @@ def _run_scripted(args: argparse.Namespace) -> int:
         rms = ", ".join(f"{k} {v:.3f}" for k, v in report["trocar_error_rms_mm"].items())
         print(f"trocar error RMS (mm): {rms}", file=log)
     print(f"video written to {video}", file=log)
+    if args.json:
+        print(json.dumps(report, indent=1))
+    return 0
+
+
+def _run_knot(args: argparse.Namespace) -> int:
+    """The whole loop in the light scene (:func:`surgsim.pipeline.knot_demo`)."""
+    from surgsim.errors import SurgsimError
+    from surgsim.pipeline import KnotDemoConfig, knot_demo
+
+    try:
+        seeds = tuple(int(s) for s in args.demo_seeds.split(",") if s.strip())
+    except ValueError:
+        raise SurgsimError(
+            f"--demo-seeds: expected comma-separated integers, got {args.demo_seeds!r}"
+        ) from None
+    config = KnotDemoConfig(demo_seeds=seeds, scene_seed=args.scene_seed, workers=args.workers)
+    log = sys.stderr if args.json else sys.stdout
+    report = knot_demo(args.out, config, force=args.force, log=log)
     if args.json:
         print(json.dumps(report, indent=1))
     return 0

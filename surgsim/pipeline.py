@@ -1,0 +1,313 @@
+"""The whole loop in one call: record the scripted knot, learn it, roll it out in a new scene.
+
+:func:`knot_demo` is what ``surgsim demo`` (``make demo``) runs, in the light scene (mocap
+grippers; the robots cannot tie the scripted knot through the ribcage ports yet):
+
+1. the scripted expert (:func:`surgsim.tasks.mocap.tie_light_knot`) ties the square knot for
+   each demonstration seed, in parallel processes; its plans are the demonstrations
+   (``surgsim-demonstration/1`` files), and only the ones that tied the square knot and held
+   the 1 N pull test are learned from;
+2. learning (:func:`surgsim.learning.learn`, paper II-C 1-3) makes a skill of them, saved with
+   its reference demonstration and that demonstration's stitch pose, so it can be rolled out;
+3. the skill is instantiated through the flow (:class:`surgsim.policy.SkillPolicy`) in a new
+   randomised scene with an obstacle near the tissue (:func:`surgsim.evaluation.draw_episode`)
+   and rolled out (:func:`surgsim.evaluation.run_episode`), filmed from the stereo endoscope and
+   the overview camera, and scored (knot type, the pull test, tightness);
+4. plots: the demonstrations with their significant points and primitives (paper Fig. 5) and
+   the winding primitive's flow field with its particle (Fig. 7).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+
+from surgsim.errors import SurgsimError
+
+__all__ = [
+    "KnotDemoConfig",
+    "knot_demo",
+    "most_winding_group",
+    "output_files",
+    "plot_flow_of",
+    "record_light_demos",
+]
+
+
+@dataclass(frozen=True)
+class KnotDemoConfig:
+    """What :func:`knot_demo` records, learns and rolls out.
+
+    Attributes:
+        demo_seeds: episode seeds of the scripted demonstrations (tissue pose, tremor and
+            timing are drawn per seed, as ``python -m surgsim.tasks.mocap``); the defaults are
+            seeds whose scripted square knot ties and holds.
+        scene_seed: seed of the new randomised scene the learned skill is rolled out in.
+        workers: processes recording the demonstrations in parallel.
+        video_fps: frames per second of the video (each frame renders three images).
+        eye_size: (width, height) of each endoscope eye in pixels; the overview is twice that.
+    """
+
+    demo_seeds: tuple[int, ...] = (8, 11)
+    scene_seed: int = 1
+    workers: int = 2
+    video_fps: float = 15.0
+    eye_size: tuple[int, int] = (320, 240)
+
+    def __post_init__(self) -> None:
+        if not self.demo_seeds or any(int(s) < 0 for s in self.demo_seeds):
+            raise SurgsimError(
+                f"KnotDemoConfig.demo_seeds: expected seeds >= 0, got {self.demo_seeds!r}"
+            )
+        if self.scene_seed < 0:
+            raise SurgsimError(f"KnotDemoConfig.scene_seed: expected >= 0, got {self.scene_seed}")
+        if self.workers < 1:
+            raise SurgsimError(f"KnotDemoConfig.workers: expected >= 1, got {self.workers}")
+        if not 1.0 <= self.video_fps <= 60.0:
+            raise SurgsimError(f"KnotDemoConfig.video_fps: expected 1 .. 60, got {self.video_fps}")
+
+
+def output_files(out: Path, config: KnotDemoConfig) -> dict[str, Path]:
+    """The files :func:`knot_demo` writes under ``out``, by role."""
+    files = {f"demo_{s}": out / "demos" / f"light_{s}.npz" for s in config.demo_seeds}
+    files.update(
+        skill=out / "skill" / "skill.json",
+        learning_plot=out / "learning.png",
+        flow_plot=out / "flow.png",
+        video=out / "knot.mp4",
+        report=out / "demo.json",
+    )
+    return files
+
+
+def _tie(seed: int) -> object:
+    from surgsim.tasks.mocap import tie_light_knot
+
+    return tie_light_knot(seed, progress=False)
+
+
+def record_light_demos(seeds: Sequence[int], workers: int = 2) -> list[object]:
+    """The scripted square knot tied in the light scene of each seed, in ``workers`` processes.
+
+    Returns:
+        One :class:`surgsim.tasks.mocap.LightKnotResult` per seed, in order.
+    """
+    seeds = [int(s) for s in seeds]
+    if workers <= 1 or len(seeds) == 1:
+        return [_tie(s) for s in seeds]
+    import multiprocessing
+
+    # Spawned, not forked: a forked child would inherit this process's OpenGL context.
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(min(workers, len(seeds)), mp_context=ctx) as pool:
+        return list(pool.map(_tie, seeds))
+
+
+def knot_demo(
+    out: Path,
+    config: KnotDemoConfig | None = None,
+    *,
+    force: bool = False,
+    log: TextIO | None = None,
+) -> dict[str, object]:
+    """Record, learn and roll out the square knot; write the files of :func:`output_files`.
+
+    Args:
+        out: output folder.
+        config: seeds and video settings.
+        force: overwrite earlier output (else a :class:`SurgsimError` names the first file).
+        log: where progress lines go (default stdout).
+
+    Returns:
+        The report (also written as ``demo.json``): the demonstrations' outcomes, the skill,
+        the new scene, the rollout's score, the files and the wall time of each step (s).
+
+    Raises:
+        SurgsimError: earlier output without ``force``; no demonstration tied the knot.
+    """
+    import dataclasses
+
+    from surgsim.demonstration import save_demonstration
+    from surgsim.evaluation import EvalConfig, draw_episode
+    from surgsim.learning import learn
+    from surgsim.plots.learning import plot_learning
+
+    cfg = config or KnotDemoConfig()
+    log = log or sys.stdout
+    files = output_files(out, cfg)
+    existing = [str(p) for p in files.values() if p.exists()]
+    if existing and not force:
+        raise SurgsimError(
+            f"--out: {out} already holds demo output ({existing[0]}, ...); pass --force"
+        )
+    clock = time.perf_counter()
+    timing: dict[str, float] = {}
+
+    seeds = ", ".join(str(s) for s in cfg.demo_seeds)
+    print(f"1. the scripted expert ties the square knot (light scene, seeds {seeds}) ...", file=log)
+    results = record_light_demos(cfg.demo_seeds, cfg.workers)
+    demos = []
+    for seed, r in zip(cfg.demo_seeds, results, strict=True):
+        path = files[f"demo_{seed}"]
+        save_demonstration(r.demonstration, path, force=force)
+        pose = {"tissue_pos": list(r.stitch_pos), "tissue_quat": list(r.stitch_quat)}
+        demos.append({"seed": seed, "file": str(path), **r.summary(), **pose})
+        print(f"   seed {seed}: {r.knot_name} ({r.knot_type}), held {r.held} -> {path}", file=log)
+    good = [(d, r) for d, r in zip(demos, results, strict=True) if r.success]
+    timing["record"] = time.perf_counter() - clock
+    if not good:
+        raise SurgsimError(
+            f"demo: no scripted demonstration (seeds {seeds}) tied the square knot and held; "
+            "nothing to learn from (choose other --demo-seeds)"
+        )
+
+    step = time.perf_counter()
+    print(f"2. learning the skill from the {len(good)} that tied and held ...", file=log)
+    learned = learn([r.demonstration for _, r in good], progress=None)
+    skill_dir = files["skill"].parent
+    learned.skill.save(skill_dir, force=force)
+    ref = good[learned.skill.reference_demo][0]
+    _finish_skill(skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"])
+    plot_learning(learned, files["learning_plot"], demo=learned.skill.reference_demo, force=force)
+    groups = len(learned.skill.groups)
+    print(f"   {groups} primitive groups -> {skill_dir}/, plot {files['learning_plot']}", file=log)
+    winding = most_winding_group(learned.skill)
+    flow = plot_flow_of(learned.skill, winding, files["flow_plot"])
+    print(f"   the winding primitive's flow (group {winding}) -> {files['flow_plot']}", file=log)
+    timing["learn"] = time.perf_counter() - step
+
+    step = time.perf_counter()
+    eval_cfg = EvalConfig(backend="light", obstacle_fraction=1.0, use_topoly=False)
+    spec = draw_episode(cfg.scene_seed, 0, eval_cfg)
+    print(
+        f"3. rolling the skill out through the flow in a new scene (seed {cfg.scene_seed}: "
+        f"stitch at {np.round(spec.tissue_pos, 4).tolist()}, obstacle of radius "
+        f"{1e3 * spec.obstacle[1]:.1f} mm) ...",
+        file=log,
+    )
+    episode = _filmed_rollout(skill_dir, spec, eval_cfg, cfg, files["video"])
+    timing["rollout"] = time.perf_counter() - step
+    verdict = "tied and held" if episode.success else f"failed ({episode.failure})"
+    print(
+        f"   knot: {episode.knot_name or 'none'} ({episode.knot_type}), {verdict}; "
+        f"video {files['video']}",
+        file=log,
+    )
+    timing["total"] = time.perf_counter() - clock
+    report = {
+        "demonstrations": demos,
+        "learned_from": [d["seed"] for d, _ in good],
+        "skill": {"folder": str(skill_dir), "groups": groups, "reference_seed": ref["seed"]},
+        "flow": flow,
+        "scene": spec.as_dict(),
+        "rollout": episode.as_dict(),
+        "files": {k: str(v) for k, v in files.items()},
+        "wall_seconds": timing,
+        "config": dataclasses.asdict(cfg),
+    }
+    files["report"].write_text(json.dumps(report, indent=1) + "\n")
+    print(f"4. report -> {files['report']} ({timing['total']:.0f} s in all)", file=log)
+    return report
+
+
+def _finish_skill(folder: Path, reference: Path, stitch_pos: list, stitch_quat: list) -> None:
+    """Make a learned skill folder rollout-ready: its reference demonstration and stitch pose
+    (``surgsim.evaluation.runner``'s ``reference.npz`` and ``fixtures.json``)."""
+    import shutil
+
+    from surgsim.evaluation.runner import FIXTURES_NAME, REFERENCE_NAME
+
+    shutil.copyfile(reference, folder / REFERENCE_NAME)
+    fixtures = {"stitch_pos": list(stitch_pos), "stitch_quat": list(stitch_quat)}
+    (folder / FIXTURES_NAME).write_text(json.dumps(fixtures, indent=1) + "\n")
+
+
+def _filmed_rollout(skill_dir: Path, spec, eval_cfg, cfg: KnotDemoConfig, video: Path):
+    """Roll the skill out in ``spec``'s scene, filming the endoscope's pair above the overview."""
+    import imageio_ffmpeg
+    import mediapy
+
+    from surgsim import render
+    from surgsim.evaluation import run_episode
+
+    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())  # the wheel's ffmpeg
+    w, h = cfg.eye_size
+    video.parent.mkdir(parents=True, exist_ok=True)
+    state: dict = {}
+    every = 30.0 / cfg.video_fps  # run_episode calls on_frame at 30 simulated frames/s
+
+    def frame(model, data) -> None:
+        if "writer" not in state:
+            state["stereo"] = render.FrameRenderer(
+                model, "stereo", width=w, height=h, shadows=False
+            )
+            state["overview"] = render.FrameRenderer(
+                model, "overview", width=2 * w, height=2 * h, shadows=False
+            )
+            state["writer"] = mediapy.VideoWriter(video, shape=(3 * h, 2 * w), fps=cfg.video_fps)
+            state["writer"].__enter__()
+            state["k"] = 0.0
+        if state["k"] <= 0.0:
+            img = np.concatenate([state["stereo"].render(data), state["overview"].render(data)])
+            state["writer"].add_image(img)
+            state["k"] += every
+        state["k"] -= 1.0
+
+    try:
+        return run_episode(skill_dir, cfg.scene_seed, 0, eval_cfg, on_frame=frame, spec=spec)
+    finally:
+        if "writer" in state:
+            state["writer"].__exit__(None, None, None)
+            state["stereo"].close()
+            state["overview"].close()
+
+
+def most_winding_group(skill: object) -> int:
+    """Id of the group whose merged path turns the most (total absolute heading change)."""
+    import numpy as np
+
+    def turning(path: np.ndarray) -> float:
+        d = np.diff(path, axis=0)
+        heading = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+        return float(np.abs(np.diff(heading)).sum())
+
+    return max(skill.groups, key=lambda g: turning(g.path)).id  # type: ignore[attr-defined]
+
+
+def plot_flow_of(skill: object, group_id: int, out: Path) -> dict[str, float]:
+    """Instantiate one group as a flow, draw its field mid-way (Fig. 7); return its figures."""
+    import numpy as np
+
+    from surgsim.flow import instantiate_group
+    from surgsim.plots.flow import plot_flow
+
+    group = skill.groups[group_id]  # type: ignore[attr-defined]
+    instance = next(
+        (p for arm in skill.arms for p in skill.sequence(arm) if p.group == group_id),  # type: ignore[attr-defined]
+        None,
+    )
+    inst = instantiate_group(group, instance)
+    traj = inst.trajectory()
+    n = inst.samples.xy.shape[0]
+    angles = np.linspace(0.0, 2 * np.pi, 6, endpoint=False)
+    starts = [inst.samples.xy[0] + 0.005 * np.array([np.cos(a), np.sin(a)]) for a in angles]
+    extra = [inst.trajectory(start=s) for s in starts]
+    plot_flow(inst, traj, n // 2, out, path=group.path, starts=starts, extra=extra)
+    # Distance of the replayed particle path from the merged primitive (mm).
+    d = np.linalg.norm(traj.xy[:, None, :] - group.path[None, :, :], axis=2).min(axis=1)
+    return {
+        "group": group_id,
+        "samples": int(n),
+        "instantiate_wall_s": float(inst.seconds),
+        "trajectory_s": float(traj.t[-1] - traj.t[0]),
+        "path_deviation_mean_mm": float(d.mean() * 1e3),
+        "path_deviation_max_mm": float(d.max() * 1e3),
+    }
