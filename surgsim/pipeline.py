@@ -34,6 +34,7 @@ from surgsim.errors import SurgsimError
 
 __all__ = [
     "KnotDemoConfig",
+    "finish_skill",
     "knot_demo",
     "most_winding_group",
     "output_files",
@@ -175,7 +176,7 @@ def knot_demo(
     skill_dir = files["skill"].parent
     learned.skill.save(skill_dir, force=force)
     ref = good[learned.skill.reference_demo][0]
-    _finish_skill(skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"])
+    finish_skill(skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"])
     plot_learning(learned, files["learning_plot"], demo=learned.skill.reference_demo, force=force)
     groups = len(learned.skill.groups)
     print(f"   {groups} primitive groups -> {skill_dir}/, plot {files['learning_plot']}", file=log)
@@ -218,15 +219,21 @@ def knot_demo(
     return report
 
 
-def _finish_skill(folder: Path, reference: Path, stitch_pos: list, stitch_quat: list) -> None:
-    """Make a learned skill folder rollout-ready: its reference demonstration and stitch pose
-    (``surgsim.evaluation.runner``'s ``reference.npz`` and ``fixtures.json``)."""
+def finish_skill(
+    folder: Path, reference: Path, stitch_pos: Sequence[float], stitch_quat: Sequence[float]
+) -> None:
+    """Make a learned skill folder rollout-ready: copy its reference demonstration file
+    (``reference.npz``) into it and write that demonstration's stitch pose (``fixtures.json``:
+    position (3,) m, quaternion (4,) wxyz), which :func:`surgsim.evaluation.load_policy` reads."""
     import shutil
 
     from surgsim.evaluation.runner import FIXTURES_NAME, REFERENCE_NAME
 
     shutil.copyfile(reference, folder / REFERENCE_NAME)
-    fixtures = {"stitch_pos": list(stitch_pos), "stitch_quat": list(stitch_quat)}
+    fixtures = {
+        "stitch_pos": [float(v) for v in stitch_pos],
+        "stitch_quat": [float(v) for v in stitch_quat],
+    }
     (folder / FIXTURES_NAME).write_text(json.dumps(fixtures, indent=1) + "\n")
 
 

@@ -257,3 +257,22 @@ def test_light_episode_films_at_30_frames_per_simulated_second(small_skill) -> N
     # The 0.3 s of plan and the 0.05 s of settling, one frame every 1/30 s from the first step.
     assert len(frames) == pytest.approx((0.3 + 0.05) * 30, abs=2)
     assert np.allclose(np.diff(frames)[: len(frames) // 2], 1 / 30, atol=2e-3)
+
+
+def test_finish_skill_makes_a_skill_folder_rollout_ready(small_skill, tmp_path) -> None:
+    import shutil
+
+    from surgsim.evaluation import load_policy
+    from surgsim.pipeline import finish_skill
+
+    folder, _, demo = small_skill
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    for name in ("skill.json", "arrays.npz"):
+        shutil.copyfile(folder / name, bare / name)
+    ref = tmp_path / "ref.npz"
+    save_demonstration(demo, ref)
+    finish_skill(bare, ref, (0.01, 0.0, 1.0), (1.0, 0.0, 0.0, 0.0))
+    policy = load_policy(bare)
+    assert policy.config.source_stitch_pos == (0.01, 0.0, 1.0)
+    assert (bare / "reference.npz").read_bytes() == ref.read_bytes()
