@@ -61,15 +61,62 @@ def _surgsim(args: list[str], log: list[str], capture: bool = True) -> str:
 KNOT_POLICY = {"max_deviation": 0.0005}
 
 
+def _record(args: argparse.Namespace, log: list[str]) -> dict:
+    """Every seed's scripted tie (``surgsim record --scene light``), in runs of consecutive
+    seeds under ``WORK/demos/``; with ``--reuse`` the seeds any earlier run's ``record.json``
+    there holds are not recorded again. Returns the merged summary (``per_episode`` in seed
+    order, ``knots`` and ``successes`` counted over them)."""
+    demos = args.work / "demos"
+    wanted = list(range(args.first, args.first + args.episodes))
+    have: dict[int, dict] = {}
+    if args.reuse:
+        for path in sorted(demos.glob("**/record.json")):
+            for e in json.loads(path.read_text())["per_episode"]:
+                if e["seed"] in wanted and Path(e["file"]).is_file():
+                    have[e["seed"]] = e
+        for path in sorted({str(Path(e["file"]).parent) for e in have.values()}):
+            seeds = sorted(e["seed"] for e in have.values() if str(Path(e["file"]).parent) == path)
+            log.append(
+                f"surgsim record --scene light --episodes {seeds[-1] - seeds[0] + 1} --seed "
+                f"{seeds[0]} --out {path} --no-progress --force  # (an earlier run; reused)"
+            )
+    missing = [seed for seed in wanted if seed not in have]
+    runs: list[list[int]] = []
+    for seed in missing:
+        if runs and runs[-1][-1] == seed - 1:
+            runs[-1].append(seed)
+        else:
+            runs.append([seed])
+    for run in runs:
+        out = demos / f"seeds_{run[0]:04d}_{run[-1]:04d}"
+        _surgsim(
+            ["record", "--scene", "light", "--episodes", str(len(run)), "--seed", str(run[0]),
+             "--out", str(out), "--no-progress", "--force"],
+            log, capture=False,
+        )  # fmt: skip
+        for e in json.loads((out / "record.json").read_text())["per_episode"]:
+            have[e["seed"]] = e
+    episodes = [have[seed] for seed in wanted]
+    knots: dict[str, int] = {}
+    for e in episodes:
+        knots[e["knot_name"]] = knots.get(e["knot_name"], 0) + 1
+    return {
+        "episodes": len(episodes),
+        "successes": sum(bool(e["success"]) for e in episodes),
+        "knots": knots,
+        "per_episode": episodes,
+    }
+
+
 def _finish_skill(folder: Path, demos: list[dict]) -> dict:
-    """Put the reference demonstration, its stitch pose and the policy parameters into a
-    learned skill folder."""
+    """Make a learned skill folder rollout-ready (:func:`surgsim.pipeline.finish_skill`: the
+    reference demonstration and its stitch pose) and add the policy parameters."""
+    from surgsim.pipeline import finish_skill
+
     skill = json.loads((folder / "skill.json").read_text())
-    (folder / "policy.json").write_text(json.dumps(KNOT_POLICY, indent=1) + "\n")
     ref = demos[int(skill["reference_demo"])]
-    shutil.copyfile(ref["file"], folder / "reference.npz")
-    fixtures = {"stitch_pos": ref["tissue_pos"], "stitch_quat": ref["tissue_quat"]}
-    (folder / "fixtures.json").write_text(json.dumps(fixtures, indent=1) + "\n")
+    finish_skill(folder, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"])
+    (folder / "policy.json").write_text(json.dumps(KNOT_POLICY, indent=1) + "\n")
     return ref
 
 
@@ -96,6 +143,18 @@ def _step(args: list[str], log: list[str], cache: Path, reuse: bool, key: str | 
     result = out if key is None else out[key]
     cache.write_text(json.dumps(result, indent=1) + "\n")
     return result
+
+
+def _identity(folder: Path) -> str:
+    """A short hash of a skill folder's files: a cached result is reused only for the same
+    skill (learned from the same demonstrations, with the same policy parameters)."""
+    import hashlib
+
+    digest = hashlib.sha1()
+    for name in ("skill.json", "arrays.npz", "reference.npz", "fixtures.json", "policy.json"):
+        path = folder / name
+        digest.update(path.read_bytes() if path.is_file() else b"-")
+    return digest.hexdigest()[:10]
 
 
 def _own_scene(folder: Path, replay: bool) -> list[str]:
@@ -163,17 +222,7 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"{folder} exists and is not empty; pass --force to overwrite")
     clock = time.perf_counter()
     log: list[str] = []
-    demos_dir = args.work / "demos"
-    record = demos_dir / "record.json"
-    record_args = ["record", "--scene", "light", "--episodes", str(args.episodes),
-                   "--seed", str(args.first), "--out", str(demos_dir), "--no-progress",
-                   "--force"]  # fmt: skip
-    if args.reuse and record.is_file():
-        log.append("surgsim " + " ".join(record_args))
-        print(f"(reusing {record})", flush=True)
-    else:
-        _surgsim(record_args, log, capture=False)
-    summary = json.loads(record.read_text())
+    summary = _record(args, log)
     episodes = summary["per_episode"]
     good = [e for e in episodes if e["success"]]
     print(f"{len(good)}/{len(episodes)} demonstrations tied the square knot and held", flush=True)
@@ -199,7 +248,7 @@ def main(argv: list[str] | None = None) -> int:
         if ref["seed"] == one_ref["seed"]:
             runs.pop(2)  # the same demonstration as the one-shot skill's
         for k, (name, folder, replay) in enumerate(runs):
-            cache = work / f"check_{k}.json"
+            cache = work / f"check_{k}_{_identity(folder)}.json"
             checks[name] = _step(_own_scene(folder, replay), log, cache, args.reuse, "result")
     evals: dict[str, dict] = {}
     plan = [
@@ -212,7 +261,7 @@ def main(argv: list[str] | None = None) -> int:
     for k, (name, folder, n, family, replay) in enumerate(plan):
         if n:
             cmd = _eval(folder, n, args.eval_seed, family, replay)
-            cache = work / f"eval_{k}_{family}_{n}.json"
+            cache = work / f"eval_{k}_{family}_{n}_{args.eval_seed}_{_identity(folder)}.json"
             evals[name] = _step(cmd, log, cache, args.reuse, None)
     _write_readme(args, summary, good, ref, one_ref, checks, evals, log)
     report = {
