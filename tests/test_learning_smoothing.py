@@ -82,6 +82,24 @@ def test_spline_keeps_significant_points_and_removes_tremor(seed: int) -> None:
         assert d_fit.max() < 0.8e-3
 
 
+@pytest.mark.parametrize(("seed", "arm"), [(49, "right"), (36, "left"), (40, "right")])
+def test_no_spike_where_a_dwell_and_a_gripper_change_are_pinned_together(
+    seed: int, arm: str
+) -> None:
+    """At these pick-up edges the gripper closes during the dwell. Pinned at the one sample
+    where it crossed 0.5, the gripper point lay 0.1-0.6 mm from the dwell's centroid, the two
+    set the spline's direction from tremor, and it swung 1.3-2.6 mm off the path beside the
+    edge. Marked at the dwell's centroid, the spline stays within 0.8 mm of the tremor-free
+    path everywhere (the bound of the test above), and within 0.2 mm of every significant
+    point."""
+    s, trees = _distance_to_clean(seed)
+    sm = smooth_track(s.demonstration.arms[arm])
+    d, _ = trees[arm].query(sm.spline(np.linspace(0.0, sm.length, int(sm.length / 2e-4))))
+    assert d.max() < 0.8e-3
+    sig = sm.significant
+    assert np.linalg.norm(sm.spline(sig.u) - sig.position, axis=1).max() < 0.2e-3
+
+
 def test_pickup_edge_is_kept() -> None:
     cfg = LearningConfig()
     s = synthetic_demonstration(0)

@@ -14,8 +14,15 @@ A member's own error is measured against the gauge that fits the whole group bes
 ``G_i = truth_i^-1 o skill_i``, is the same for every member when every map is right; each
 ``G_i`` is compared with the group's mean (geometric mean scale, chordal mean rotation).
 
-``python -m surgsim.learning.accuracy [--sets 0 5 10 ...]`` learns from 5 synthetic
-demonstrations per set (seeds ``set .. set + 4``) and prints the figures as JSON.
+Where the errors come from: ``--cuts truth`` cuts every primitive at the smoothed-path points
+nearest its true ends (:func:`true_cut_candidates`) instead of decomposing, and groups those;
+``--tremor 0`` makes the demonstrations without tremor. :func:`end_sensitivity` gives how far
+the map of a noise-free template moves when one of its ends is cut 0.1 mm short: for the loop's
+rotation and the pick-up edge's scale only the ends fix the map.
+
+``python -m surgsim.learning.accuracy [--sets 0 5 10 ...] [--cuts found|truth] [--tremor M]``
+learns from 5 synthetic demonstrations per set (seeds ``set .. set + 4``) and prints the figures
+as JSON.
 """
 
 from __future__ import annotations
@@ -28,10 +35,27 @@ from typing import NamedTuple
 
 import numpy as np
 
-from surgsim.demonstration.synthetic import SyntheticDemonstration, TruePrimitive
+from surgsim.demonstration.synthetic import (
+    PRIMITIVE_LABELS,
+    SyntheticDemonstration,
+    TruePrimitive,
+    template,
+)
+from surgsim.errors import SurgsimError
+from surgsim.learning.config import LearningConfig
+from surgsim.learning.grouping import Candidate
+from surgsim.learning.similarity import resample, similarity_transform
 from surgsim.skill import PrimitiveInstance, Skill
 
-__all__ = ["SimilarityError", "member_errors", "similarity_errors", "summary"]
+__all__ = [
+    "SimilarityError",
+    "end_sensitivity",
+    "learn_true_cuts",
+    "member_errors",
+    "similarity_errors",
+    "summary",
+    "true_cut_candidates",
+]
 
 
 class SimilarityError(NamedTuple):
@@ -145,21 +169,113 @@ def summary(errors: Sequence[SimilarityError]) -> dict[str, dict[str, float]]:
     return out
 
 
+def end_sensitivity(curve: np.ndarray, shift: float, n: int = 100) -> tuple[float, float]:
+    """How the similarity (eq. 5-9, ``n`` congruent points) of a curve onto itself moves when its
+    start is cut ``shift`` metres short (along it): (relative scale change, rotation in radians).
+
+    A straight segment of length L gives exactly ``(L / (L - shift) - 1, 0)``. Args: curve
+    (K, 2) polyline, metres; shift in [0, its length).
+    """
+    curve = np.asarray(curve, dtype=float)
+    s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))]
+    if not 0 <= shift < s[-1]:
+        raise SurgsimError(f"shift: {shift} m, expected in [0, {s[-1]}) (the curve's length)")
+    t = np.linspace(shift, s[-1], max(len(curve), 2 * n))
+    cut = np.stack([np.interp(t, s, curve[:, k]) for k in range(2)], axis=1)
+    sim = similarity_transform(resample(cut, n), resample(curve, n))
+    return sim.scale - 1.0, sim.angle
+
+
+def true_cut_candidates(
+    sets: Sequence[SyntheticDemonstration], config: LearningConfig | None = None
+) -> list[Candidate]:
+    """Every true primitive as a grouping candidate, cut at the points of its arm's smoothed
+    path nearest its true ends (to 0.01 mm along the path), in demo, arm, time order. Without
+    the smoothed path (no end refit), so the cuts stay where the truth put them."""
+    from surgsim.learning.segmentation import segment_between
+    from surgsim.learning.smoothing import smooth_track
+
+    cfg = LearningConfig() if config is None else config
+    out = []
+    for d, s in enumerate(sets):
+        for arm, track in s.demonstration.arms.items():
+            sm = smooth_track(track, cfg)
+            u = np.linspace(0.0, sm.length, max(2, int(sm.length / 1e-5) + 1))
+            curve = sm.spline(u)
+            for k, tp in enumerate(s.truth[arm].primitives):
+                u0 = u[np.argmin(np.linalg.norm(curve - tp.start, axis=1))]
+                u1 = u[np.argmin(np.linalg.norm(curve - tp.end, axis=1))]
+                times = sm.time_at_u(np.array([u0, u1]))
+                seg = segment_between(sm, float(times[0]), float(times[1]), cfg)
+                inside = (track.t >= seg.start_time) & (track.t <= seg.end_time)
+                out.append(
+                    Candidate(
+                        d,
+                        arm,
+                        k,
+                        seg,
+                        sm.spline(seg.seeds).reshape(-1, 3),
+                        track.t[inside],
+                        track.position[inside],
+                        track.gripper[inside],
+                    )
+                )
+    return out
+
+
+def learn_true_cuts(
+    sets: Sequence[SyntheticDemonstration], config: LearningConfig | None = None
+) -> Skill:
+    """Step 3 alone on the true cuts (:func:`true_cut_candidates`): a skill without chunks,
+    enough for :func:`similarity_errors` and :func:`member_errors`."""
+    from surgsim.learning.grouping import group_primitives
+    from surgsim.learning.learn import _instance
+
+    cfg = LearningConfig() if config is None else config
+    groups, placed = group_primitives(true_cut_candidates(sets, cfg), cfg)
+    arms = sets[0].demonstration.arm_names
+    return Skill(
+        arms=arms,
+        groups=tuple(groups),
+        primitives=tuple(_instance(p) for p in placed),
+        chunks=(),
+        reference_demo=0,
+        n_demonstrations=len(sets),
+        rate_hz=sets[0].demonstration.rate_hz,
+        config=cfg.to_dict(),
+    )
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Learn each set end to end and print the figures as JSON."""
-    from surgsim.demonstration.synthetic import synthetic_demonstrations
+    from surgsim.demonstration.synthetic import SyntheticConfig, synthetic_demonstrations
     from surgsim.learning.learn import learn_skill
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sets", type=int, nargs="+", default=[0, 5, 10, 15, 20, 25, 30, 35])
     parser.add_argument("--demos", type=int, default=5)
+    parser.add_argument(
+        "--cuts",
+        choices=("found", "truth"),
+        default="found",
+        help="found: learn end to end; truth: cut each primitive at its true ends, then group",
+    )
+    parser.add_argument(
+        "--tremor", type=float, default=None, help="tremor RMS in mm (default: the generator's)"
+    )
     args = parser.parse_args(argv)
+    synth = (
+        SyntheticConfig() if args.tremor is None else SyntheticConfig(tremor_rms=args.tremor * 1e-3)
+    )
     errors: list[SimilarityError] = []
     own: list[SimilarityError] = []
     correct = []
     for base in args.sets:
-        sets = synthetic_demonstrations(args.demos, seed=base)
-        skill = learn_skill([s.demonstration for s in sets])
+        sets = synthetic_demonstrations(args.demos, seed=base, config=synth)
+        if args.cuts == "truth":
+            skill = learn_true_cuts(sets)
+        else:
+            skill = learn_skill([s.demonstration for s in sets])
         ok, errs = similarity_errors(sets, skill)
         correct.append(ok)
         errors.extend(errs)
@@ -171,11 +287,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     report = {
         "sets": args.sets,
         "demonstrations_per_set": args.demos,
+        "cuts": args.cuts,
+        "tremor_rms_mm": synth.tremor_rms * 1e3,
         "members_compared": len(errors),
         "grouping_correct": [bool(c) for c in correct],
         "relative_to_first_member": {"within_1_percent_and_1_degree": within(errors)}
         | summary(errors),
         "member_against_group_gauge": {"within_1_percent_and_1_degree": within(own)} | summary(own),
+        "one_end_cut_0.1_mm_short": {
+            label: dict(
+                zip(
+                    ("scale_percent", "rotation_deg"),
+                    (
+                        round(100.0 * a, 3) if i == 0 else round(float(np.degrees(a)), 3)
+                        for i, a in enumerate(end_sensitivity(template(label).points, 1e-4))
+                    ),
+                    strict=True,
+                )
+            )
+            for label in PRIMITIVE_LABELS
+        },
     }
     json.dump(report, sys.stdout, indent=2)
     print()

@@ -3,7 +3,8 @@
 Significant points are (a) places where the tip stayed within ``dwell_radius`` (1.5 mm) for
 more than ``dwell_time`` (0.2 s): by the steering law (eq. 1-2) slow motion marks precise
 motion; (b) samples where the gripper opens or closes. Dwell points are placed on a raster of
-``raster`` (3 mm) along the path so that a slow stretch gives one point per raster step.
+``raster`` (3 mm) along the path so that a slow stretch gives one point per raster step. A
+gripper change while the tip dwells (at a pick-up edge) is placed at that dwell's centroid.
 
 The spline is a cubic smoothing spline of the path against its chord length ``u``: the
 significant points are among its breakpoints and carry a large weight, so it passes within
@@ -68,10 +69,13 @@ class SignificantPoints:
     Attributes:
         time: (S,) seconds.
         position: (S, 3) metres: the centroid of a dwell's samples, or the sample where the
-            gripper changed.
+            gripper changed (the centroid of the dwell it happened in, if any: pinned at the
+            one sample, 0.1-0.6 mm from the dwell's pinned centroid, the two set the spline's
+            direction from tremor and it swung up to 2.6 mm off the path beside the edge).
         orientation: (S, 4) wxyz, of the sample nearest in time (for drawing cones).
         kind: (S,) ``"dwell"`` or ``"gripper"``.
-        u: (S,) chord-length parameter of the point along the track, metres.
+        u: (S,) chord-length parameter of the point along the track, metres (a gripper change
+            in a dwell: the dwell's).
     """
 
     time: np.ndarray
@@ -145,6 +149,7 @@ def significant_points(track: ArmTrack, config: LearningConfig | None = None) ->
     windows = np.flatnonzero(t[last] - t > cfg.dwell_time)
     times, positions, kinds, us = [], [], [], []
     last_kept: np.ndarray | None = None
+    kept: list[tuple[int, int, np.ndarray, float]] = []  # window, centroid, u of each dwell
     for i in windows:
         centroid = p[i : last[i] + 1].mean(axis=0)
         if last_kept is not None and np.linalg.norm(centroid - last_kept) < cfg.raster:
@@ -154,12 +159,16 @@ def significant_points(track: ArmTrack, config: LearningConfig | None = None) ->
         positions.append(centroid)
         kinds.append("dwell")
         us.append(0.5 * (u[i] + u[last[i]]))
+        kept.append((int(i), int(last[i]), centroid, us[-1]))
     closed = track.gripper >= cfg.gripper_threshold
     for i in np.flatnonzero(closed[1:] != closed[:-1]) + 1:
         times.append(t[i])
-        positions.append(p[i])
         kinds.append("gripper")
-        us.append(u[i])
+        # A change while the tip dwells (a sample of a dwell point's window) happens where the
+        # tip stayed: the dwell's centroid, not the one sample, which carries the tremor.
+        stay = next((d for d in kept if d[0] <= i <= d[1]), None)
+        positions.append(p[i] if stay is None else stay[2])
+        us.append(u[i] if stay is None else stay[3])
     order = np.argsort(np.asarray(times, dtype=float), kind="stable")
     time = np.asarray(times, dtype=float)[order]
     nearest = np.clip(np.searchsorted(t, time), 0, n - 1)
