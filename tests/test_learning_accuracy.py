@@ -52,3 +52,20 @@ def test_true_cuts_group_correctly() -> None:
     assert ok and [g.size for g in skill.groups] == [10, 10, 10]
     assert len(errors) == 27
     assert np.median([e.scale for e in errors]) < 0.005
+
+
+def test_found_ends_are_unbiased_along_the_path() -> None:
+    """Set 0 learnt end to end: the primitive ends are found, on average, where the truth has
+    them (|mean| < 0.1 mm), with a spread (SD) of 0.22 mm along the path on 16 sets: the
+    figure's limit (0.1 mm off one end moves a loop's map by 0.19 deg, a pick-up edge's by
+    0.3 %)."""
+    from surgsim.learning import learn
+    from surgsim.learning.accuracy import end_offsets
+
+    sets = synthetic_demonstrations(5, seed=0)
+    result = learn([s.demonstration for s in sets])
+    off = end_offsets(sets, result.analyses)
+    assert off.shape == (30, 2)
+    assert abs(off.mean()) < 0.1e-3
+    assert off.std() < 0.4e-3
+    assert np.percentile(np.abs(off), 95) < 0.8e-3

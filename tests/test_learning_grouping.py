@@ -154,11 +154,15 @@ def test_end_to_end_grouping_correct_and_typical_map_within_1_percent_1_degree(
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="open: worst member 2.3 % / 3.1 deg on these sets (median 0.31 % / 0.45 deg, 84 % "
-    "within). Only the ends fix a near-circular loop's rotation and a two-legged pick-up "
-    "edge's scale; found ends lie 0.15 mm (median) from the truth in the plane, ~1 mm where the "
-    "chunk leaves the plane at a shallow angle. Cut at the true times the worst on 8 sets is "
-    "still 1.5 % / 1.5 deg (tremor), and single members' plane normals scatter up to 1 deg",
+    reason="open: worst member 2.1 % / 3.1 deg on these sets (median 0.33 % / 0.45 deg, 84 % "
+    "within). The maps of a near-circular loop (rotation) and of a two-legged pick-up edge "
+    "(scale) are fixed by their ends: 0.1 mm off one end turns a loop by 0.19 deg and scales "
+    "an edge by 0.3 % (accuracy.end_sensitivity), so every member within 1 %/1 deg of the "
+    "first needs every end to about 0.1 mm along the path; found ends are unbiased but "
+    "spread 0.22 mm (SD; accuracy.end_offsets, tremor 0.17 mm per axis, samples 1 mm "
+    "apart). Cut at the true ends (accuracy --cuts truth) the worst is 1.2 % / 1.05 deg: "
+    "corners rounded by the smoothing, and plane normals of ~50 tremor-laden samples that "
+    "scatter up to 0.9 deg",
 )
 def test_end_to_end_every_map_within_1_percent_1_degree(
     end_to_end: tuple[list[bool], list, list],

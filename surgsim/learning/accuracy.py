@@ -44,11 +44,13 @@ from surgsim.demonstration.synthetic import (
 from surgsim.errors import SurgsimError
 from surgsim.learning.config import LearningConfig
 from surgsim.learning.grouping import Candidate
+from surgsim.learning.learn import ArmAnalysis
 from surgsim.learning.similarity import resample, similarity_transform
 from surgsim.skill import PrimitiveInstance, Skill
 
 __all__ = [
     "SimilarityError",
+    "end_offsets",
     "end_sensitivity",
     "learn_true_cuts",
     "member_errors",
@@ -186,6 +188,34 @@ def end_sensitivity(curve: np.ndarray, shift: float, n: int = 100) -> tuple[floa
     return sim.scale - 1.0, sim.angle
 
 
+def end_offsets(
+    sets: Sequence[SyntheticDemonstration], analyses: Sequence[ArmAnalysis]
+) -> np.ndarray:
+    """Signed offsets (P, 2) in metres, along the true path, of every found primitive's start
+    and end from the true ones: positive where the cut lies inside the primitive (short),
+    negative where it took in chunk. Each found primitive is compared with the true one it
+    overlaps most in time; the direction is the true curve's over its first (last) 1 mm."""
+    out = []
+    for an in analyses:
+        truth = sets[an.demo].truth[an.arm].primitives
+        for seg in an.segments:
+            tp = max(
+                truth,
+                key=lambda p: min(p.end_time, seg.end_time) - max(p.start_time, seg.start_time),
+            )
+            world = tp.scale * template(tp.label).points @ tp.rotation[:, :2].T + tp.translation
+            k = max(1, round(1e-3 / (tp.scale * 2e-4)))  # template points are 0.2 mm apart
+            t0, t1 = world[k] - world[0], world[-1] - world[-1 - k]
+            p0, p1 = an.smoothed.spline(np.array([seg.u_start, seg.u_end]))
+            out.append(
+                (
+                    float((p0 - tp.start) @ t0 / np.linalg.norm(t0)),
+                    float((tp.end - p1) @ t1 / np.linalg.norm(t1)),
+                )
+            )
+    return np.asarray(out, dtype=float).reshape(-1, 2)
+
+
 def true_cut_candidates(
     sets: Sequence[SyntheticDemonstration], config: LearningConfig | None = None
 ) -> list[Candidate]:
@@ -249,7 +279,7 @@ def learn_true_cuts(
 def main(argv: Sequence[str] | None = None) -> int:
     """Learn each set end to end and print the figures as JSON."""
     from surgsim.demonstration.synthetic import SyntheticConfig, synthetic_demonstrations
-    from surgsim.learning.learn import learn_skill
+    from surgsim.learning.learn import learn
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sets", type=int, nargs="+", default=[0, 5, 10, 15, 20, 25, 30, 35])
@@ -270,12 +300,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     errors: list[SimilarityError] = []
     own: list[SimilarityError] = []
     correct = []
+    offsets = []
     for base in args.sets:
         sets = synthetic_demonstrations(args.demos, seed=base, config=synth)
         if args.cuts == "truth":
             skill = learn_true_cuts(sets)
         else:
-            skill = learn_skill([s.demonstration for s in sets])
+            result = learn([s.demonstration for s in sets])
+            skill = result.skill
+            offsets.append(end_offsets(sets, result.analyses))
         ok, errs = similarity_errors(sets, skill)
         correct.append(ok)
         errors.extend(errs)
@@ -294,6 +327,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         "relative_to_first_member": {"within_1_percent_and_1_degree": within(errors)}
         | summary(errors),
         "member_against_group_gauge": {"within_1_percent_and_1_degree": within(own)} | summary(own),
+        "found_ends_along_path_mm": None
+        if not offsets
+        else {
+            "mean": round(1e3 * float(np.mean(np.vstack(offsets))), 3),
+            "sd": round(1e3 * float(np.std(np.vstack(offsets))), 3),
+            "p95_abs": round(1e3 * float(np.percentile(np.abs(np.vstack(offsets)), 95)), 3),
+        },
         "one_end_cut_0.1_mm_short": {
             label: dict(
                 zip(
