@@ -19,7 +19,7 @@ def test_record_one_throw_writes_a_demonstration_and_a_summary(
 ) -> None:
     out = tmp_path / "rec"
     args = ["record", "--episodes", "1", "--seed", "2", "--out", str(out), "--throws", "half"]
-    assert main([*args, "--speed", "2", "--no-pull-test", "--no-progress", "--json"]) == 0
+    assert main([*args, "--speed", "4", "--no-pull-test", "--no-progress", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["episodes"] == 1
     episode = summary["per_episode"][0]

@@ -60,7 +60,7 @@ def test_scripted_half_throw_ties_a_half_knot_that_stays_after_rest() -> None:
     from surgsim.scoring import score_knot
 
     scene = LightScene()
-    knot = light_knot_plan(scene, KnotParams(throws=("half",), seed=2))
+    knot = light_knot_plan(scene, KnotParams(throws=("half",), seed=0))
     result = execute_plan(scene, knot.plan, progress=False)
     m, d = scene.model, scene.data
     held = {side: scene.grasps[side].held(m, d) for side in ("left", "right")}

@@ -339,10 +339,14 @@ _HOVER = 0.012  # height above a grasp point from which the jaws descend (m)
 # Geometry of a throw, in the stitch frame of the first throw (m); the second throw is its
 # mirror image in x. The long end's exit lies at -x, the tail's at +x (suture module).
 _LONG_EXIT = np.array([-0.003, 0.0, 0.0])
-_LONG_HOLD = np.array([0.046, 0.0, 0.008])  # the left jaws hold the long end taut here
+# The first throw's long end is held 14 mm up and wound on a 4 mm circle, so the right jaws'
+# circle clears the pad (held 8 mm up on a 5 mm circle, they dipped 2.6 mm into the pad, which
+# the jaws pass through but the thread they hold cannot; 20 seeds: the first throw took 17
+# times instead of 13). Later throws keep the low hold: raised, none of 10 took.
+_LONG_HOLD = np.array([0.045, 0.0, 0.014])  # the left jaws hold the long end taut here
 _LONG_HOLD_AGAIN = np.array([0.035, 0.0, 0.008])  # the same for later throws (less thread)
 _WRAP_AT = (0.015, 0.012)  # distance along the long end from its exit to the wrap (first, later)
-_WRAP_RADIUS = 0.005  # radius of the right tip's circle about the long end
+_WRAP_RADIUS = (0.004, 0.005)  # radius of the right tip's circle about the long end (first, later)
 _WRAP_ADVANCE = 0.0015  # the circle advances this far towards the left jaws, each side
 _TAIL_OUT = np.array([-0.030, 0.0, 0.008])  # the tail is drawn out to the far side
 _LONG_OUT = np.array([0.030, 0.0, 0.008])  # and the long end to the near side
@@ -390,7 +394,7 @@ def _wrap_circle(k: int, wind: int, wraps: int) -> tuple[np.ndarray, np.ndarray]
     advance = np.linspace(_WRAP_ADVANCE, -_WRAP_ADVANCE * (2 * wraps - 1), n)
     path = (
         centre
-        + _WRAP_RADIUS * (np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
+        + _WRAP_RADIUS[min(k, 1)] * (np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
         + axis * advance[:, None]
     )
     return path, axis
