@@ -28,12 +28,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shlex
 import shutil
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+from surgsim.pipeline import KNOT_POLICY
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -53,12 +56,6 @@ def _surgsim(args: list[str], log: list[str], capture: bool = True) -> str:
     if done.returncode != 0:
         raise SystemExit(f"make_knot_skill: `{shown}` exited {done.returncode}")
     return done.stdout or ""
-
-
-#: PolicyConfig fields the knot skills are rolled out with (``policy.json``): every primitive
-#: follows its flow's preset path, since the flow's particle strays by up to the default 3 mm
-#: and the knot is lost by less.
-KNOT_POLICY = {"max_deviation": 0.0005}
 
 
 def _record(args: argparse.Namespace, log: list[str]) -> dict:
@@ -115,8 +112,7 @@ def _finish_skill(folder: Path, demos: list[dict]) -> dict:
 
     skill = json.loads((folder / "skill.json").read_text())
     ref = demos[int(skill["reference_demo"])]
-    finish_skill(folder, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"])
-    (folder / "policy.json").write_text(json.dumps(KNOT_POLICY, indent=1) + "\n")
+    finish_skill(folder, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], KNOT_POLICY)
     return ref
 
 
@@ -165,6 +161,7 @@ def _own_scene(folder: Path, replay: bool) -> list[str]:
 def _eval(folder: Path, episodes: int, seed: int, family: str, replay: bool) -> list[str]:
     args = ["eval", "--skill", str(folder), "--backend", "light", "--episodes", str(episodes)]
     args += ["--seed", str(seed), *FAMILIES[family], "--json", "--no-progress"]
+    args += ["--workers", str(min(2, os.cpu_count() or 1))]  # episodes are independent
     return [*args, "--replay"] if replay else args
 
 

@@ -33,6 +33,7 @@ import numpy as np
 from surgsim.errors import SurgsimError
 
 __all__ = [
+    "KNOT_POLICY",
     "KnotDemoConfig",
     "finish_skill",
     "knot_demo",
@@ -41,6 +42,12 @@ __all__ = [
     "plot_flow_of",
     "record_light_demos",
 ]
+
+
+#: PolicyConfig fields the knot skills are rolled out with (``policy.json``): every primitive
+#: follows its flow's preset path, since the flow's particle strays by up to the default 3 mm
+#: and the knot is lost by less.
+KNOT_POLICY: dict[str, float] = {"max_deviation": 0.0005}
 
 
 @dataclass(frozen=True)
@@ -57,7 +64,7 @@ class KnotDemoConfig:
         eye_size: (width, height) of each endoscope eye in pixels; the overview is twice that.
     """
 
-    demo_seeds: tuple[int, ...] = (8, 11)
+    demo_seeds: tuple[int, ...] = (8, 12)
     scene_seed: int = 1
     workers: int = 2
     video_fps: float = 15.0
@@ -176,7 +183,9 @@ def knot_demo(
     skill_dir = files["skill"].parent
     learned.skill.save(skill_dir, force=force)
     ref = good[learned.skill.reference_demo][0]
-    finish_skill(skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"])
+    finish_skill(
+        skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], KNOT_POLICY
+    )
     plot_learning(learned, files["learning_plot"], demo=learned.skill.reference_demo, force=force)
     groups = len(learned.skill.groups)
     print(f"   {groups} primitive groups -> {skill_dir}/, plot {files['learning_plot']}", file=log)
@@ -220,14 +229,20 @@ def knot_demo(
 
 
 def finish_skill(
-    folder: Path, reference: Path, stitch_pos: Sequence[float], stitch_quat: Sequence[float]
+    folder: Path,
+    reference: Path,
+    stitch_pos: Sequence[float],
+    stitch_quat: Sequence[float],
+    policy: dict[str, float] | None = None,
 ) -> None:
-    """Make a learned skill folder rollout-ready: copy its reference demonstration file
-    (``reference.npz``) into it and write that demonstration's stitch pose (``fixtures.json``:
-    position (3,) m, quaternion (4,) wxyz), which :func:`surgsim.evaluation.load_policy` reads."""
+    """Make a learned skill folder rollout-ready, as :func:`surgsim.evaluation.load_policy`
+    reads it: copy its reference demonstration file (``reference.npz``), write that
+    demonstration's stitch pose (``fixtures.json``: position (3,) m, quaternion (4,) wxyz) and,
+    when given, the PolicyConfig fields it is rolled out with (``policy.json``, e.g.
+    :data:`KNOT_POLICY`)."""
     import shutil
 
-    from surgsim.evaluation.runner import FIXTURES_NAME, REFERENCE_NAME
+    from surgsim.evaluation.runner import FIXTURES_NAME, POLICY_NAME, REFERENCE_NAME
 
     shutil.copyfile(reference, folder / REFERENCE_NAME)
     fixtures = {
@@ -235,6 +250,8 @@ def finish_skill(
         "stitch_quat": [float(v) for v in stitch_quat],
     }
     (folder / FIXTURES_NAME).write_text(json.dumps(fixtures, indent=1) + "\n")
+    if policy is not None:
+        (folder / POLICY_NAME).write_text(json.dumps(policy, indent=1) + "\n")
 
 
 def _filmed_rollout(skill_dir: Path, spec, eval_cfg, cfg: KnotDemoConfig, video: Path):

@@ -272,7 +272,8 @@ def test_finish_skill_makes_a_skill_folder_rollout_ready(small_skill, tmp_path) 
         shutil.copyfile(folder / name, bare / name)
     ref = tmp_path / "ref.npz"
     save_demonstration(demo, ref)
-    finish_skill(bare, ref, (0.01, 0.0, 1.0), (1.0, 0.0, 0.0, 0.0))
+    finish_skill(bare, ref, (0.01, 0.0, 1.0), (1.0, 0.0, 0.0, 0.0), {"max_deviation": 0.0005})
     policy = load_policy(bare)
     assert policy.config.source_stitch_pos == (0.01, 0.0, 1.0)
+    assert policy.config.max_deviation == 0.0005
     assert (bare / "reference.npz").read_bytes() == ref.read_bytes()

@@ -39,8 +39,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.add_argument(
         "--demo-seeds",
-        default="8,11",
-        help="seeds of the scripted demonstrations, comma-separated (8,11: seeds that tie)",
+        default="8,12",
+        help="seeds of the scripted demonstrations, comma-separated (8,12: seeds that tie)",
     )
     parser.add_argument(
         "--scene-seed", type=int, default=1, help="seed of the new scene the skill is rolled out in"
