@@ -183,9 +183,7 @@ def knot_demo(
     skill_dir = files["skill"].parent
     learned.skill.save(skill_dir, force=force)
     ref = good[learned.skill.reference_demo][0]
-    finish_skill(
-        skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], KNOT_POLICY
-    )
+    finish_skill(skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], KNOT_POLICY)
     plot_learning(learned, files["learning_plot"], demo=learned.skill.reference_demo, force=force)
     groups = len(learned.skill.groups)
     print(f"   {groups} primitive groups -> {skill_dir}/, plot {files['learning_plot']}", file=log)
