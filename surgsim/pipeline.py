@@ -60,14 +60,15 @@ class KnotDemoConfig:
             seeds whose scripted square knot ties and holds.
         scene_seed: seed of the new randomised scene the learned skill is rolled out in.
         workers: processes recording the demonstrations in parallel.
-        video_fps: frames per second of the video (each frame renders three images).
+        video_fps: frames per second of the video, a divisor of 30 (episodes are filmed at 30
+            simulated frames per second; each video frame renders three images).
         eye_size: (width, height) of each endoscope eye in pixels; the overview is twice that.
     """
 
     demo_seeds: tuple[int, ...] = (8, 12)
     scene_seed: int = 1
     workers: int = 2
-    video_fps: float = 15.0
+    video_fps: int = 15
     eye_size: tuple[int, int] = (320, 240)
 
     def __post_init__(self) -> None:
@@ -79,8 +80,11 @@ class KnotDemoConfig:
             raise SurgsimError(f"KnotDemoConfig.scene_seed: expected >= 0, got {self.scene_seed}")
         if self.workers < 1:
             raise SurgsimError(f"KnotDemoConfig.workers: expected >= 1, got {self.workers}")
-        if not 1.0 <= self.video_fps <= 60.0:
-            raise SurgsimError(f"KnotDemoConfig.video_fps: expected 1 .. 60, got {self.video_fps}")
+        fps = self.video_fps
+        if not (isinstance(fps, int) and 0 < fps <= 30) or 30 % fps:
+            raise SurgsimError(
+                f"KnotDemoConfig.video_fps: expected a divisor of 30, got {self.video_fps!r}"
+            )
 
 
 def output_files(out: Path, config: KnotDemoConfig) -> dict[str, Path]:
@@ -254,6 +258,8 @@ def finish_skill(
 
 def _filmed_rollout(skill_dir: Path, spec, eval_cfg, cfg: KnotDemoConfig, video: Path):
     """Roll the skill out in ``spec``'s scene, filming the endoscope's pair above the overview."""
+    import contextlib
+
     import imageio_ffmpeg
     import mediapy
 
@@ -263,33 +269,31 @@ def _filmed_rollout(skill_dir: Path, spec, eval_cfg, cfg: KnotDemoConfig, video:
     mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())  # the wheel's ffmpeg
     w, h = cfg.eye_size
     video.parent.mkdir(parents=True, exist_ok=True)
-    state: dict = {}
-    every = 30.0 / cfg.video_fps  # run_episode calls on_frame at 30 simulated frames/s
+    stride = 30 // cfg.video_fps  # run_episode calls on_frame at 30 simulated frames/s
+    with contextlib.ExitStack() as stack:
+        state: dict = {}
 
-    def frame(model, data) -> None:
-        if "writer" not in state:
-            state["stereo"] = render.FrameRenderer(
-                model, "stereo", width=w, height=h, shadows=False
-            )
-            state["overview"] = render.FrameRenderer(
-                model, "overview", width=2 * w, height=2 * h, shadows=False
-            )
-            state["writer"] = mediapy.VideoWriter(video, shape=(3 * h, 2 * w), fps=cfg.video_fps)
-            state["writer"].__enter__()
-            state["k"] = 0.0
-        if state["k"] <= 0.0:
-            img = np.concatenate([state["stereo"].render(data), state["overview"].render(data)])
-            state["writer"].add_image(img)
-            state["k"] += every
-        state["k"] -= 1.0
+        def frame(model, data) -> None:
+            # The renderers need the episode's model, which run_episode builds: open them (and
+            # the writer) at the first frame; the stack closes them when the episode is over.
+            if not state:
+                state["stereo"] = stack.enter_context(
+                    render.FrameRenderer(model, "stereo", width=w, height=h, shadows=False)
+                )
+                wide = dict(width=2 * w, height=2 * h, shadows=False)
+                state["overview"] = stack.enter_context(
+                    render.FrameRenderer(model, "overview", **wide)
+                )
+                state["writer"] = stack.enter_context(
+                    mediapy.VideoWriter(video, shape=(3 * h, 2 * w), fps=cfg.video_fps)
+                )
+                state["n"] = 0
+            if state["n"] % stride == 0:
+                pair, overview = state["stereo"].render(data), state["overview"].render(data)
+                state["writer"].add_image(np.concatenate([pair, overview]))
+            state["n"] += 1
 
-    try:
         return run_episode(skill_dir, cfg.scene_seed, 0, eval_cfg, on_frame=frame, spec=spec)
-    finally:
-        if "writer" in state:
-            state["writer"].__exit__(None, None, None)
-            state["stereo"].close()
-            state["overview"].close()
 
 
 def most_winding_group(skill: object) -> int:

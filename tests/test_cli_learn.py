@@ -157,6 +157,13 @@ def test_knot_demo_bad_arguments_exit_2_before_any_work(
     assert "workers" in capsys.readouterr().err
     assert main(["demo", "--synthetic", "--scripted"]) == 2
     assert "choose one" in capsys.readouterr().err
+    # One mode's options in another are refused, not ignored.
+    assert main(["demo", "--out", str(out), "--seed", "3"]) == 2
+    assert "--demo-seeds" in capsys.readouterr().err
+    assert main(["demo", "--synthetic", "--out", str(out), "--scene-seed", "2"]) == 2
+    assert "--scene-seed" in capsys.readouterr().err
+    assert main(["demo", "--scripted", "--demos", "2"]) == 2
+    assert "--demos" in capsys.readouterr().err
     # Earlier output is never overwritten without --force, and nothing runs.
     (out / "demos").mkdir(parents=True)
     (out / "demo.json").write_text("{}")

@@ -277,3 +277,23 @@ def test_finish_skill_makes_a_skill_folder_rollout_ready(small_skill, tmp_path) 
     assert policy.config.source_stitch_pos == (0.01, 0.0, 1.0)
     assert policy.config.max_deviation == 0.0005
     assert (bare / "reference.npz").read_bytes() == ref.read_bytes()
+
+
+def test_the_demo_films_the_endoscope_pair_above_the_overview(small_skill, tmp_path) -> None:
+    import imageio_ffmpeg
+
+    from surgsim.evaluation import draw_episode
+    from surgsim.pipeline import KnotDemoConfig, _filmed_rollout
+
+    folder, _, _ = small_skill
+    cfg = KnotDemoConfig(video_fps=15, eye_size=(160, 120))
+    video = tmp_path / "knot.mp4"
+    res = _filmed_rollout(folder, draw_episode(3, 0, SHORT), SHORT, cfg, video)
+    assert res.failure != "error", res.message
+    frames = imageio_ffmpeg.read_frames(str(video))
+    meta = next(frames)
+    # Every second of the 30 Hz episode frames (0.35 s: 11), eyes 2 x 160 above a 320-wide view.
+    assert meta["size"] == (320, 360) and meta["fps"] == 15
+    assert sum(1 for _ in frames) == pytest.approx(6, abs=1)
+    with pytest.raises(SurgsimError, match="divisor of 30"):
+        KnotDemoConfig(video_fps=20)

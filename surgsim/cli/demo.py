@@ -31,21 +31,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--seed",
         type=int,
-        default=0,
-        help="seed of the synthetic demos (0); with --scripted, the episode (tissue pose and plan "
-        "variation as in surgsim record; 0: the default scene)",
+        default=None,
+        help="with --synthetic, the seed of the synthetic demos (0); with --scripted, the episode "
+        "(tissue pose and plan variation as in surgsim record; 0: the default scene)",
     )
-    parser.add_argument("--demos", type=int, default=5, help="how many demonstrations (5)")
+    parser.add_argument(
+        "--demos", type=int, default=None, help="with --synthetic: how many demonstrations (5)"
+    )
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.add_argument(
         "--demo-seeds",
-        default="8,12",
+        default=None,
         help="seeds of the scripted demonstrations, comma-separated (8,12: seeds that tie)",
     )
     parser.add_argument(
-        "--scene-seed", type=int, default=1, help="seed of the new scene the skill is rolled out in"
+        "--scene-seed",
+        type=int,
+        default=None,
+        help="seed of the new scene the skill is rolled out in (1)",
     )
-    parser.add_argument("--workers", type=int, default=2, help="processes recording demos (2)")
+    parser.add_argument(
+        "--workers", type=int, default=None, help="processes recording the demos (2)"
+    )
     parser.add_argument(
         "--synthetic",
         action="store_true",
@@ -73,6 +80,19 @@ def run(args: argparse.Namespace) -> int:
 
     if args.scripted and args.synthetic:
         raise SurgsimError("--scripted and --synthetic: choose one")
+    # Options of one mode given in another are refused, not ignored.
+    knot_only = {"--demo-seeds": args.demo_seeds, "--scene-seed": args.scene_seed,
+                 "--workers": args.workers}  # fmt: skip
+    misplaced = [name for name, v in knot_only.items() if v is not None]
+    if (args.scripted or args.synthetic) and misplaced:
+        raise SurgsimError(f"{misplaced[0]}: only for the knot demo (without --synthetic)")
+    if args.demos is not None and not args.synthetic:
+        raise SurgsimError("--demos: only with --synthetic")
+    if args.seed is not None and not (args.synthetic or args.scripted):
+        raise SurgsimError("--seed: only with --synthetic or --scripted (the knot demo takes "
+                           "--demo-seeds and --scene-seed)")  # fmt: skip
+    args.seed = 0 if args.seed is None else args.seed
+    args.demos = 5 if args.demos is None else args.demos
     if args.scripted:
         return _run_scripted(args)
     if args.video is not None:
@@ -210,13 +230,20 @@ def _run_knot(args: argparse.Namespace) -> int:
     from surgsim.errors import SurgsimError
     from surgsim.pipeline import KnotDemoConfig, knot_demo
 
-    try:
-        seeds = tuple(int(s) for s in args.demo_seeds.split(",") if s.strip())
-    except ValueError:
-        raise SurgsimError(
-            f"--demo-seeds: expected comma-separated integers, got {args.demo_seeds!r}"
-        ) from None
-    config = KnotDemoConfig(demo_seeds=seeds, scene_seed=args.scene_seed, workers=args.workers)
+    defaults = KnotDemoConfig()
+    seeds = defaults.demo_seeds
+    if args.demo_seeds is not None:
+        try:
+            seeds = tuple(int(s) for s in args.demo_seeds.split(",") if s.strip())
+        except ValueError:
+            raise SurgsimError(
+                f"--demo-seeds: expected comma-separated integers, got {args.demo_seeds!r}"
+            ) from None
+    config = KnotDemoConfig(
+        demo_seeds=seeds,
+        scene_seed=defaults.scene_seed if args.scene_seed is None else args.scene_seed,
+        workers=defaults.workers if args.workers is None else args.workers,
+    )
     log = sys.stderr if args.json else sys.stdout
     report = knot_demo(args.out, config, force=args.force, log=log)
     if args.json:
