@@ -32,11 +32,10 @@ def main() -> None:
     from surgsim.render import FrameRenderer
     from surgsim.scoring import score_knot
     from surgsim.sim.light import LightScene
-    from surgsim.tasks.mocap import execute_plan, light_knot_plan, open_jaws, rest
+    from surgsim.tasks.mocap import open_jaws, rest, tie_scripted
     from surgsim.tasks.scripted import KnotParams
 
     scene = LightScene()
-    knot = light_knot_plan(scene, KnotParams(throws=("half", "half"), seed=args.seed))
     every = round(1.0 / 15.0 / scene.model.opt.timestep)
     frames: list[np.ndarray] = []
     with FrameRenderer(scene.model, "overview", width=480, height=360) as renderer:
@@ -45,7 +44,7 @@ def main() -> None:
             if k % every == 0:
                 frames.append(renderer.render(scene.data))
 
-        execute_plan(scene, knot.plan, on_step=grab)
+        tie_scripted(scene, KnotParams(throws=("half", "half"), seed=args.seed), on_step=grab)
         open_jaws(scene)  # and let the thread settle
         rest(scene, 1.0)
         frames.extend([renderer.render(scene.data)] * 30)

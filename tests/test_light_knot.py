@@ -100,18 +100,7 @@ def test_plan_starts_where_the_grippers_are_and_first_grasp_takes_the_long_end()
     )
     # Execute only up to the end of the strand grasp: the left hand holds the long end.
     close = next(p for p in knot.phases if p.name == "strand/dwell_close")
-    from surgsim.demonstration import ArmTrack, Demonstration
-
-    cut = {
-        side: ArmTrack(
-            *(
-                getattr(tr, f)[tr.t <= close.end]
-                for f in ("t", "position", "orientation", "gripper")
-            )
-        )
-        for side, tr in knot.plan.arms.items()
-    }
-    result = execute_plan(scene, Demonstration(cut), progress=False)
+    result = execute_plan(scene, knot.plan, until=close.end, progress=False)
     held = scene.grasps["left"].held(m, d)
     assert held is not None and held.kind == "thread"
     assert held.vertex > scene.suture.held_vertices[-1]  # on the long end
@@ -133,3 +122,51 @@ def test_light_scene_endoscope_sees_the_stitch_in_both_eyes() -> None:
         blue = (eye[..., 2] > eye[..., 0] + 40) & (eye[..., 2] > 80)
         assert blue[40:80, 40:120].sum() > 20
     assert np.abs(left - right).mean() > 0.5
+
+
+def test_a_plan_run_in_pieces_is_the_plan_run_whole() -> None:
+    """The closed-loop expert runs its plan in pieces, looking at the thread in between."""
+    knot = light_knot_plan(LightScene(), KnotParams(throws=("half",), seed=1))
+    whole, pieces = LightScene(), LightScene()
+    run = execute_plan(whole, knot.plan, until=1.2, progress=False)
+    first = execute_plan(pieces, knot.plan, until=0.5, progress=False)
+    second = execute_plan(pieces, knot.plan, since=0.5, until=1.2, progress=False)
+    assert first.steps + second.steps == run.steps == round(1.2 / whole.model.opt.timestep)
+    np.testing.assert_array_equal(whole.data.qpos, pieces.data.qpos)
+    np.testing.assert_array_equal(whole.data.qvel, pieces.data.qvel)
+    assert run.grasp_log == first.grasp_log + second.grasp_log
+    assert run.grasp_log[0][1:] == ("left", "")  # the needle put down, at its plan time
+    from surgsim.errors import SurgsimError
+
+    with pytest.raises(SurgsimError, match=r"since 2\.0 s"):
+        execute_plan(pieces, knot.plan, since=2.0, until=1.2)
+
+
+def test_the_long_end_is_found_where_it_crosses_the_wind_circles_plane() -> None:
+    import dataclasses
+
+    from surgsim.control.so3 import quat_to_mat
+    from surgsim.tasks.mocap import long_end_offset
+    from surgsim.tasks.scripted import wrap_circle
+
+    scene = LightScene()
+    cfg = scene.config
+    params = dataclasses.replace(
+        KnotParams(), stitch_pos=cfg.stitch_pos, stitch_quat=cfg.stitch_quat
+    )
+    # In the start state the long end lies on the pad towards -x, through the second throw's
+    # circle (the first throw's lies on the +x side).
+    assert long_end_offset(scene, params, 0) is None
+    seen = long_end_offset(scene, params, 1)
+    assert seen is not None
+    centre, axis, _ = wrap_circle(params, 1)
+    point = centre + quat_to_mat(np.asarray(cfg.stitch_quat)) @ seen
+    assert abs(np.dot(point - centre, axis)) < 1e-9  # on the circle's plane
+    pts = scene.thread_points()[scene.suture.held_vertices[-1] :]
+    seg = np.diff(pts, axis=0)
+    s = np.clip(
+        np.einsum("ij,ij->i", point - pts[:-1], seg) / np.einsum("ij,ij->i", seg, seg), 0, 1
+    )
+    gap = np.min(np.linalg.norm(pts[:-1] + s[:, None] * seg - point, axis=1))
+    assert gap < 1e-9  # and on the long end
+    assert seen[2] < 0  # the pad is below the planned circle's centre

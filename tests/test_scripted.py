@@ -131,3 +131,42 @@ def test_a_surgeons_throw_winds_twice() -> None:
 def test_bad_params_are_rejected(changes: dict[str, object], message: str) -> None:
     with pytest.raises(SurgsimError, match=message):
         KnotParams(**changes)
+
+
+def test_wrap_shift_moves_only_that_throws_wind_and_what_follows() -> None:
+    """A closed-loop expert re-makes the plan with a wind circle moved onto the long end it saw
+    as the wind began: the plan before that wind must be the one already run."""
+    from surgsim.tasks.scripted import _quat2mat, wrap_circle
+
+    params = dataclasses.replace(
+        KnotParams(), stitch_quat=(0.9659, 0.0, 0.0, 0.2588), tremor=0.0, seed=2
+    )
+    kw = {"left_start": LEFT, "right_start": RIGHT, "strand_point": STRAND, "tail_point": TAIL}
+    plain = scripted_knot(params, **kw)
+    shift = np.array([0.0, 0.002, 0.001])
+    moved = scripted_knot(params, **kw, wrap_shift={1: shift})
+    wind = next(p for p in plain.phases if p.name == "throw1/wind")
+    a, b = plain.plan.arms["right"], moved.plan.arms["right"]
+    np.testing.assert_array_equal(a.t, b.t)  # the same timing and variation
+    before = a.t < wind.start
+    np.testing.assert_array_equal(a.position[before], b.position[before])
+    np.testing.assert_array_equal(
+        plain.plan.arms["left"].position, moved.plan.arms["left"].position
+    )
+    # Past the first quarter turn (half the wind's time: it starts slowly) the tip runs on the
+    # planned circle moved by the shift, in the world.
+    rot = _quat2mat(np.asarray(params.stitch_quat))
+    wound = (a.t >= wind.start) & (a.t <= wind.end)
+    late = (a.t > wind.start + 0.5 * (wind.end - wind.start)) & (a.t <= wind.end)
+    back = b.position[late] - rot @ shift
+    gap = np.linalg.norm(back[:, None, :] - a.position[wound][None], axis=2).min(axis=1)
+    assert gap.max() < 1e-4
+    assert np.linalg.norm(b.position[late] - a.position[late], axis=1).max() > 0.001
+    # The planned circle: its centre is where the right tip's wind path is centred.
+    centre, axis, radius = wrap_circle(params, 1)
+    path = a.position[(a.t >= wind.start) & (a.t <= wind.end)]
+    off = path - centre
+    radial = off - np.outer(off @ axis, axis)
+    assert np.median(np.linalg.norm(radial, axis=1)) == pytest.approx(radius, abs=0.0006)
+    with pytest.raises(SurgsimError, match="wrap_circle: throw 2"):
+        wrap_circle(params, 2)

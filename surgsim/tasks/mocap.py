@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 from tqdm import tqdm
 
+from surgsim.control.so3 import quat_to_mat
 from surgsim.demonstration import Demonstration
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import SIDES, LightConfig, LightScene
@@ -28,9 +29,11 @@ __all__ = [
     "crossings",
     "execute_plan",
     "light_knot_plan",
+    "long_end_offset",
     "open_jaws",
     "rest",
     "tie_light_knot",
+    "tie_scripted",
 ]
 
 
@@ -41,7 +44,7 @@ class ExecutionResult:
     Attributes:
         steps: physics steps taken.
         wall_s: wall-clock seconds spent stepping.
-        grasp_log: (time s, side, held kind or "" for released) at every change.
+        grasp_log: (plan time s, side, held kind or "" for released) at every change.
         max_grasp_slip: largest grasp anchor error seen (m).
         max_stretch: largest relative edge stretch of the thread seen (1 = 100 %).
         unstable: the physics produced a non-finite state (MuJoCo's bad-QACC warning); the
@@ -59,6 +62,18 @@ class ExecutionResult:
     def steps_per_second(self) -> float:
         """Physics steps per wall-clock second."""
         return self.steps / self.wall_s if self.wall_s > 0 else float("nan")
+
+
+def _joined(parts: list[ExecutionResult]) -> ExecutionResult:
+    """One result for a plan run in consecutive pieces."""
+    return ExecutionResult(
+        steps=sum(p.steps for p in parts),
+        wall_s=sum(p.wall_s for p in parts),
+        grasp_log=tuple(e for p in parts for e in p.grasp_log),
+        max_grasp_slip=max(p.max_grasp_slip for p in parts),
+        max_stretch=max(p.max_stretch for p in parts),
+        unstable=any(p.unstable for p in parts),
+    )
 
 
 def _targets(plan: Demonstration, t: float) -> dict[str, tuple[np.ndarray, np.ndarray, float]]:
@@ -83,18 +98,24 @@ def execute_plan(
     scene: LightScene,
     plan: Demonstration,
     *,
+    since: float = 0.0,
+    until: float | None = None,
     progress: bool | None = None,
     check_every: int = 10,
     on_step: Callable[[int], None] | None = None,
 ) -> ExecutionResult:
-    """Run ``plan`` in ``scene`` from its current state until the plan's last sample.
+    """Run ``plan`` in ``scene`` from its current state, which is the plan's time ``since``,
+    until its time ``until`` (its last sample when ``None``).
 
     Args:
         scene: the light scene (usually just reset to its start state).
         plan: a plan with arms ``left`` and ``right``.
+        since, until: the stretch of the plan to run (s, rounded to physics steps); running
+            a plan in pieces, each from where the last stopped, is the same as running it whole.
         progress: show a tqdm bar; ``None`` shows it only on a terminal.
         check_every: steps between slip and stretch measurements.
-        on_step: called with the step's index after each physics step (e.g. to render).
+        on_step: called with the step's index in the plan (from 0 at the plan's start) after
+            each physics step (e.g. to render).
 
     Returns:
         Counts, timing, the grasp log and the worst slip and stretch seen.
@@ -109,9 +130,11 @@ def execute_plan(
             raise SurgsimError(f"execute_plan: plan has no arm {side!r} (has {plan.arm_names})")
     m, d = scene.model, scene.data
     dt = m.opt.timestep
-    end = float(plan.arms["left"].t[-1])
-    n = round(end / dt)
-    t0 = d.time
+    plan_end = float(plan.arms["left"].t[-1])
+    end = plan_end if until is None else min(float(until), plan_end)
+    first, last = round(since / dt), round(end / dt)
+    if not 0 <= first <= last:
+        raise SurgsimError(f"execute_plan: since {since} s is outside 0..{end} s")
     held = {side: scene.grasps[side].held(m, d) for side in SIDES}
     log: list[tuple[float, str, str]] = []
     slip = 0.0
@@ -119,12 +142,15 @@ def execute_plan(
     edge = scene.suture.config.edge_length
     clock = time.perf_counter()
     bar = tqdm(
-        total=n, disable=None if progress is None else not progress, desc="plan", leave=False
+        total=last - first,
+        disable=None if progress is None else not progress,
+        desc="plan",
+        leave=False,
     )
     bad = int(d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
     unstable = False
     steps = 0
-    for k in range(n):
+    for k in range(first, last):
         for side, (pos, quat, closure) in _targets(plan, (k + 1) * dt).items():
             scene.set_gripper(side, pos, quat, 1.0 - closure)
         scene.step()
@@ -137,9 +163,9 @@ def execute_plan(
         for side in SIDES:
             now = scene.grasps[side].held(m, d)
             if now != held[side]:
-                log.append((d.time - t0, side, now.kind if now else ""))
+                log.append(((k + 1) * dt, side, now.kind if now else ""))
                 held[side] = now
-        if k % check_every == 0:
+        if (k - first) % check_every == 0:
             slip = max(slip, *(scene.grasps[s].anchor_error(m, d) for s in SIDES))
             pts = scene.thread_points()
             stretch = max(
@@ -164,31 +190,17 @@ def rest(scene: LightScene, seconds: float) -> None:
     scene.step(round(seconds / scene.model.opt.timestep))
 
 
-def light_knot_plan(
-    scene: LightScene,
-    params: KnotParams | None = None,
-    *,
-    strand_offset: float = 0.050,
-    tail_offset: float = 0.0015,
-) -> ScriptedKnot:
-    """The scripted knot for ``scene`` from its start state (call right after ``reset``).
+#: Where the left hand takes the long end (thread length from the tissue exit) and the right
+#: hand the tail (thread length from its end), m.
+STRAND_OFFSET, TAIL_OFFSET = 0.050, 0.0015
 
-    Args:
-        scene: the light scene in its start state; the plan's stitch pose is the scene's.
-        params: knot parameters (their stitch pose is replaced by the scene's).
-        strand_offset: where the left hand takes the long end, as thread length from the
-            tissue exit (m).
-        tail_offset: where the right hand takes the tail, as thread length from its end (m).
 
-    Returns:
-        The plan, starting from the grippers' current poses.
-    """
-    import dataclasses
-
+def _plan_inputs(
+    scene: LightScene, strand_offset: float, tail_offset: float
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The start poses and grasp points :func:`scripted_knot` needs, read from the scene in its
+    start state."""
     m, d = scene.model, scene.data
-    cfg = scene.config
-    base = params or KnotParams()
-    params = dataclasses.replace(base, stitch_pos=cfg.stitch_pos, stitch_quat=cfg.stitch_quat)
     pts = scene.suture.start_points
     edge = scene.suture.config.edge_length
     exit_vertex = scene.suture.held_vertices[-1]
@@ -203,13 +215,140 @@ def light_knot_plan(
     for side in SIDES:
         mocap = m.body(f"{side}/target").mocapid[0]
         pose[side] = (d.mocap_pos[mocap].copy(), d.mocap_quat[mocap].copy())
-    return scripted_knot(
-        params,
-        left_start=pose["left"],
-        right_start=pose["right"],
-        strand_point=(pts[k], pts[k + 1] - pts[k - 1]),
-        tail_point=(pts[j], pts[j + 1] - pts[j - 1]),
-    )
+    return {
+        "left_start": pose["left"],
+        "right_start": pose["right"],
+        "strand_point": (pts[k], pts[k + 1] - pts[k - 1]),
+        "tail_point": (pts[j], pts[j + 1] - pts[j - 1]),
+    }
+
+
+def _scene_params(scene: LightScene, params: KnotParams | None) -> KnotParams:
+    import dataclasses
+
+    cfg = scene.config
+    base = params or KnotParams()
+    return dataclasses.replace(base, stitch_pos=cfg.stitch_pos, stitch_quat=cfg.stitch_quat)
+
+
+def light_knot_plan(
+    scene: LightScene,
+    params: KnotParams | None = None,
+    *,
+    strand_offset: float = STRAND_OFFSET,
+    tail_offset: float = TAIL_OFFSET,
+    wrap_shift: dict[int, np.ndarray] | None = None,
+) -> ScriptedKnot:
+    """The scripted knot for ``scene`` from its start state (call right after ``reset``), open
+    loop (:func:`tie_scripted` closes the loop).
+
+    Args:
+        scene: the light scene in its start state; the plan's stitch pose is the scene's.
+        params: knot parameters (their stitch pose is replaced by the scene's).
+        strand_offset: where the left hand takes the long end, as thread length from the
+            tissue exit (m).
+        tail_offset: where the right hand takes the tail, as thread length from its end (m).
+        wrap_shift: per throw, a shift of its wind circle (stitch frame, m), see
+            :func:`surgsim.tasks.scripted.scripted_knot`.
+
+    Returns:
+        The plan, starting from the grippers' current poses.
+    """
+    inputs = _plan_inputs(scene, strand_offset, tail_offset)
+    return scripted_knot(_scene_params(scene, params), **inputs, wrap_shift=wrap_shift)
+
+
+#: Largest correction of a wind circle the closed-loop expert makes (m); a long end seen
+#: farther off is taken as a misreading, and the circle is left where it was planned.
+MAX_WRAP_SHIFT = 0.004
+
+
+def long_end_offset(scene: LightScene, params: KnotParams, k: int) -> np.ndarray | None:
+    """Where the long end crosses the plane of throw ``k``'s planned wind circle, from the
+    circle's centre, in the stitch frame (m); ``None`` when it does not cross the plane.
+
+    The long end is the thread from the tissue exit to the vertex the left jaws hold (to the
+    needle when they hold none); ``params`` carries the scene's stitch pose.
+    """
+    from surgsim.tasks.scripted import wrap_circle
+
+    m, d = scene.model, scene.data
+    centre, axis, _ = wrap_circle(params, k)
+    pts = scene.thread_points()
+    held = scene.grasps["left"].held(m, d)
+    end = held.vertex if held is not None and held.kind == "thread" else len(pts) - 1
+    strand = pts[scene.suture.held_vertices[-1] : end + 1]
+    h = (strand - centre) @ axis
+    best = None
+    for i in np.nonzero(h[:-1] * h[1:] <= 0)[0]:
+        if h[i] == h[i + 1]:
+            continue
+        point = strand[i] + h[i] / (h[i] - h[i + 1]) * (strand[i + 1] - strand[i])
+        if best is None or np.linalg.norm(point - centre) < np.linalg.norm(best - centre):
+            best = point
+    if best is None:
+        return None
+    rot = quat_to_mat(np.asarray(params.stitch_quat, dtype=float))
+    return rot.T @ (best - centre)
+
+
+def tie_scripted(
+    scene: LightScene,
+    params: KnotParams | None = None,
+    *,
+    closed_loop: bool = False,
+    progress: bool | None = None,
+    on_step: Callable[[int], None] | None = None,
+) -> tuple[ScriptedKnot, ExecutionResult]:
+    """Run the scripted knot in ``scene`` from its start state (call right after ``reset``).
+
+    Open loop (the default) this is :func:`light_knot_plan` run by :func:`execute_plan`.
+    Closed loop, the expert looks at the thread as each throw's wind begins and moves the wind
+    circle onto the long end (:func:`long_end_offset`, at most :data:`MAX_WRAP_SHIFT`; never
+    lower, towards the pad, which the held tail cannot enter), as a surgeon aims the wrap at
+    the strand they see. The plan is re-made with the shifts seen so far
+    (:func:`surgsim.tasks.scripted.scripted_knot`'s ``wrap_shift``); its moves before the
+    shifted wind are the ones already run, so the returned plan is what the grippers were
+    commanded from start to end: a demonstration.
+
+    Closing the loop does not tie more knots (20 seeds of ``python -m surgsim.tasks.mocap``:
+    9 square with ``--closed-loop``, 10 without): the long end lies 1-3 mm off the planned
+    circle's centre, well inside the circle, and the second throw's fate is decided by small
+    differences elsewhere (README, "Suture, grasping and the scripted knot").
+
+    Args:
+        scene: the light scene in its start state.
+        params: knot parameters (their stitch pose is replaced by the scene's).
+        closed_loop: aim each wind at the long end seen as it begins.
+        progress: show a tqdm bar per piece of the plan run.
+        on_step: called with the plan's step index after each physics step.
+
+    Returns:
+        The plan the grippers followed and what happened running it.
+    """
+    params = _scene_params(scene, params)
+    inputs = _plan_inputs(scene, STRAND_OFFSET, TAIL_OFFSET)
+    knot = scripted_knot(params, **inputs)
+    shifts: dict[int, np.ndarray] = {}
+    parts = []
+    since = 0.0
+    for k in range(len(params.throws) if closed_loop else 0):
+        wind = next(p.start for p in knot.phases if p.name == f"throw{k}/wind")
+        parts.append(
+            execute_plan(scene, knot.plan, since=since, until=wind, progress=progress,
+                         on_step=on_step)
+        )  # fmt: skip
+        since = wind
+        if parts[-1].unstable:
+            return knot, _joined(parts)
+        seen = long_end_offset(scene, params, k)
+        if seen is None or np.linalg.norm(seen) > MAX_WRAP_SHIFT:
+            continue
+        seen[2] = max(seen[2], 0.0)
+        shifts[k] = seen
+        knot = scripted_knot(params, **inputs, wrap_shift=dict(shifts))
+    parts.append(execute_plan(scene, knot.plan, since=since, progress=progress, on_step=on_step))
+    return knot, _joined(parts)
 
 
 class Crossings(NamedTuple):
@@ -318,6 +457,7 @@ def tie_light_knot(
     *,
     vary: bool = True,
     pull_test: bool = True,
+    closed_loop: bool = False,
     progress: bool | None = None,
 ) -> LightKnotResult:
     """Tie the scripted knot in the light scene of episode ``seed`` and score it.
@@ -325,7 +465,8 @@ def tie_light_knot(
     The tissue pose is drawn from ``seed`` (yaw +-25 deg, position +-5 mm) unless ``vary`` is
     false, and so is the plan's variation. After the plan the jaws open, the thread settles
     for 1 s, the knot is read (:func:`surgsim.scoring.score_knot`) and, with ``pull_test``, its
-    ends are pulled apart at 1 N (:func:`surgsim.scoring.score_suture`).
+    ends are pulled apart at 1 N (:func:`surgsim.scoring.score_suture`). ``closed_loop``
+    aims each wind at the long end seen as it begins (:func:`tie_scripted`).
     """
     import dataclasses
 
@@ -333,8 +474,7 @@ def tie_light_knot(
 
     base = dataclasses.replace(params or KnotParams(), seed=seed)
     scene = LightScene(_varied_config(seed, vary))
-    knot = light_knot_plan(scene, base)
-    result = execute_plan(scene, knot.plan, progress=progress)
+    knot, result = tie_scripted(scene, base, closed_loop=closed_loop, progress=progress)
     m, d = scene.model, scene.data
     if not result.unstable:
         open_jaws(scene)  # no grasp takes the pull
@@ -374,13 +514,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--first", type=int, default=0, help="first seed")
     parser.add_argument("--fixed", action="store_true", help="do not vary the stitch pose")
     parser.add_argument("--no-pull-test", action="store_true", help="skip the 1 N pull test")
+    parser.add_argument(
+        "--closed-loop", action="store_true", help="aim each wind at the long end seen"
+    )
     args = parser.parse_args(argv)
     throws = tuple(t for t in args.throws.split(",") if t)
     params = KnotParams(throws=throws)  # validates
     results = []
     for seed in range(args.first, args.first + args.seeds):
         r = tie_light_knot(
-            seed, params, vary=not args.fixed, pull_test=not args.no_pull_test, progress=False
+            seed,
+            params,
+            vary=not args.fixed,
+            pull_test=not args.no_pull_test,
+            closed_loop=args.closed_loop,
+            progress=False,
         )
         results.append(r)
         print(json.dumps({"seed": seed, **r.summary()}), flush=True)

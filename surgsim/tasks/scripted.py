@@ -62,6 +62,7 @@ __all__ = [
     "quat_from_axes",
     "scripted_knot",
     "target_name",
+    "wrap_circle",
 ]
 
 #: Throw kinds: number of wraps of the long end about the right jaws.
@@ -373,6 +374,14 @@ def _grasp_from_above(
     script.dwell(f"{name}/dwell_close")
 
 
+def _circle(k: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Centre (3,), unit axis (3,) (the held long end, from the left jaws towards its exit)
+    and radius of throw ``k``'s wind circle, in the first throw's stitch frame (m)."""
+    hold = _LONG_HOLD if k == 0 else _LONG_HOLD_AGAIN
+    axis = _unit(_LONG_EXIT - hold)
+    return _LONG_EXIT - axis * _WRAP_AT[min(k, 1)], axis, float(_WRAP_RADIUS[min(k, 1)])
+
+
 def _wrap_circle(k: int, wind: int, wraps: int) -> tuple[np.ndarray, np.ndarray]:
     """The right tip's path about the long end for throw ``k`` (first-throw frame).
 
@@ -381,11 +390,9 @@ def _wrap_circle(k: int, wind: int, wraps: int) -> tuple[np.ndarray, np.ndarray]
         left jaws towards the exit (the jaws of both hands point along it, so that neither
         shaft crosses the long end while the right hand circles it).
     """
-    hold = _LONG_HOLD if k == 0 else _LONG_HOLD_AGAIN
-    axis = _unit(_LONG_EXIT - hold)
+    centre, axis, radius = _circle(k)
     e1 = _unit(np.cross(axis, [0.0, 0.0, 1.0]))
     e2 = np.cross(axis, e1)
-    centre = _LONG_EXIT - axis * _WRAP_AT[min(k, 1)]
     n = 16 * wraps + 1
     # Start on the side that makes the first pass go over the long end, and advance towards
     # the left jaws: only that wrap, drawn across to the far side, closes to a trefoil
@@ -394,13 +401,29 @@ def _wrap_circle(k: int, wind: int, wraps: int) -> tuple[np.ndarray, np.ndarray]
     advance = np.linspace(_WRAP_ADVANCE, -_WRAP_ADVANCE * (2 * wraps - 1), n)
     path = (
         centre
-        + _WRAP_RADIUS[min(k, 1)] * (np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
+        + radius * (np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
         + axis * advance[:, None]
     )
     return path, axis
 
 
-def _throw(script: _Script, k: int, wind: int, wraps: int) -> None:
+def wrap_circle(params: KnotParams, k: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """The planned wind circle of throw ``k`` in the world (before any ``wrap_shift``).
+
+    Returns:
+        centre (3,) m, unit axis (3,) (the held long end's direction, from the left jaws towards
+        its exit) and radius (m) of the right tip's circle; tremor and the advance along the
+        axis are left out.
+    """
+    if not 0 <= k < len(params.throws):
+        raise SurgsimError(f"wrap_circle: throw {k} outside 0..{len(params.throws) - 1}")
+    mirror = np.diag([1.0 if k % 2 == 0 else -1.0, 1.0, 1.0])
+    centre, axis, radius = _circle(k)
+    rot = _quat2mat(np.asarray(params.stitch_quat, dtype=float)) @ mirror
+    return np.asarray(params.stitch_pos, dtype=float) + rot @ centre, rot @ axis, radius
+
+
+def _throw(script: _Script, k: int, wind: int, wraps: int, shift: np.ndarray | None = None) -> None:
     """One throw (stitch frame), the right hand holding the tail's end throughout.
 
     The left hand holds the long end taut and low across the bite, over the tail's exit; the
@@ -409,10 +432,20 @@ def _throw(script: _Script, k: int, wind: int, wraps: int) -> None:
     hand lays the long end to the near side, at a limited speed. Throw ``k`` >= 1 is the mirror
     image of the first in x (the tail lies on the -x side after the first), so it winds the
     other way in the world: two half throws make a square knot.
+
+    ``shift`` (3,) moves the circle (stitch frame, m) during the wind, eased in over its first
+    quarter turn, where the long end was seen to lie off the planned circle's centre; the moves
+    before the wind are unchanged, so a plan re-made with the shift after seeing the thread at
+    the wind's start continues the one being executed.
     """
     mirror = np.diag([1.0 if k % 2 == 0 else -1.0, 1.0, 1.0])
     path, axis = _wrap_circle(k, wind, wraps)
     path, axis = path @ mirror.T, mirror @ axis
+    lift = path[0] + 0.006 * axis
+    if shift is not None:
+        # Eased in over the first quarter turn, so the wind starts where it was presented.
+        ramp = _min_jerk(np.clip(np.linspace(0.0, 4.0 * wraps, len(path)), 0.0, 1.0))
+        path = path + ramp[:, None] * np.asarray(shift, dtype=float)
     hold = mirror @ (_LONG_HOLD if k == 0 else _LONG_HOLD_AGAIN)
     if k > 0:
         # Lay the tail back on the tissue beyond the knot, its shaft leaning outwards, then
@@ -421,7 +454,6 @@ def _throw(script: _Script, k: int, wind: int, wraps: int) -> None:
         script.move(f"throw{k}/lay", 3.0, right=(mirror @ _TAIL_LAY, lean, _Y, 1.0))
         above = hold + np.array([0.0, 0.0, 0.015])
         script.move(f"throw{k}/carry", 3.0, left=(above, axis, _Y, 1.0))
-    lift = path[0] + 0.006 * axis
     script.move(f"throw{k}/lift", 3.0, left=(hold, axis, _Y, 1.0), right=(lift, axis, _Y, 1.0))
     script.move(f"throw{k}/present", 1.0, right=(path[0], axis, _Y, 1.0))
     script.dwell(f"throw{k}/dwell_present")
@@ -446,6 +478,7 @@ def scripted_knot(
     right_start: tuple[np.ndarray, np.ndarray],
     strand_point: tuple[np.ndarray, np.ndarray],
     tail_point: tuple[np.ndarray, np.ndarray],
+    wrap_shift: dict[int, np.ndarray] | None = None,
 ) -> ScriptedKnot:
     """The scripted instrument tie as a plan.
 
@@ -458,6 +491,9 @@ def scripted_knot(
             the left hand takes after putting the needle down (about 5 cm from the tissue), as
             it lies in the start state.
         tail_point: the same for the tail, near its end.
+        wrap_shift: per throw index, a (3,) shift (stitch frame, m) of its wind circle from
+            the presentation on (see :func:`wrap_circle`); a closed-loop expert passes where it
+            saw the long end. The plan before each shifted presentation is unchanged.
 
     Returns:
         The plan and its phases.
@@ -484,6 +520,7 @@ def scripted_knot(
     tail = local(tail_point[0]) + np.array([0.0, 0.0, 0.001])
     _grasp_from_above(script, "right", "tail", tail, rot.T @ np.asarray(tail_point[1]))
     for k, kind in enumerate(params.throws):
-        _throw(script, k, params.first_wind, THROWS[kind])
+        shift = None if wrap_shift is None else wrap_shift.get(k)
+        _throw(script, k, params.first_wind, THROWS[kind], shift)
     tracks, phases = _sample(script, start, rot, origin)
     return ScriptedKnot(Demonstration(tracks, params.rate_hz), phases, params)
