@@ -174,9 +174,16 @@ def _verdict(result: dict) -> str:
 def _rate(report: dict) -> str:
     lo, hi = report["success_rate_ci95"]
     knots = ", ".join(f"{k} {v}" for k, v in report["knot_types"].items())
+    with_obstacle = report.get("success_rate_with_obstacle")
+    without = report.get("success_rate_without_obstacle")
+    split = (
+        f"; with an obstacle {100 * with_obstacle:.0f} %, without {100 * without:.0f} %"
+        if with_obstacle is not None and without is not None
+        else ""
+    )
     return (
         f"{report['successes']}/{report['episodes']} "
-        f"({100 * report['success_rate']:.0f} %, 95 % CI {100 * lo:.0f}-{100 * hi:.0f} %); "
+        f"({100 * report['success_rate']:.0f} %, 95 % CI {100 * lo:.0f}-{100 * hi:.0f} %){split}; "
         f"knots seen: {knots}"
     )
 
