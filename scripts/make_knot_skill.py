@@ -34,6 +34,7 @@ import shutil
 import subprocess
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 from surgsim.pipeline import KNOT_POLICY
@@ -94,13 +95,10 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
         for e in json.loads((out / "record.json").read_text())["per_episode"]:
             have[e["seed"]] = e
     episodes = [have[seed] for seed in wanted]
-    knots: dict[str, int] = {}
-    for e in episodes:
-        knots[e["knot_name"]] = knots.get(e["knot_name"], 0) + 1
     return {
         "episodes": len(episodes),
         "successes": sum(bool(e["success"]) for e in episodes),
-        "knots": knots,
+        "knots": dict(Counter(e["knot_name"] for e in episodes)),
         "per_episode": episodes,
     }
 

@@ -31,6 +31,7 @@ from typing import TextIO
 import numpy as np
 
 from surgsim.errors import SurgsimError
+from surgsim.render import EYE_SIZE
 
 __all__ = [
     "KNOT_POLICY",
@@ -69,7 +70,7 @@ class KnotDemoConfig:
     scene_seed: int = 1
     workers: int = 2
     video_fps: int = 15
-    eye_size: tuple[int, int] = (320, 240)
+    eye_size: tuple[int, int] = EYE_SIZE
 
     def __post_init__(self) -> None:
         if not self.demo_seeds or any(int(s) < 0 for s in self.demo_seeds):
@@ -260,37 +261,23 @@ def _filmed_rollout(skill_dir: Path, spec, eval_cfg, cfg: KnotDemoConfig, video:
     """Roll the skill out in ``spec``'s scene, filming the endoscope's pair above the overview."""
     import contextlib
 
-    import imageio_ffmpeg
-    import mediapy
-
-    from surgsim import render
     from surgsim.evaluation import run_episode
+    from surgsim.render import StereoOverviewVideo
 
-    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())  # the wheel's ffmpeg
-    w, h = cfg.eye_size
     video.parent.mkdir(parents=True, exist_ok=True)
     stride = 30 // cfg.video_fps  # run_episode calls on_frame at 30 simulated frames/s
     with contextlib.ExitStack() as stack:
-        state: dict = {}
+        state: dict = {"n": 0}
 
         def frame(model, data) -> None:
-            # The renderers need the episode's model, which run_episode builds: open them (and
-            # the writer) at the first frame; the stack closes them when the episode is over.
-            if not state:
-                state["stereo"] = stack.enter_context(
-                    render.FrameRenderer(model, "stereo", width=w, height=h, shadows=False)
+            # The video needs the episode's model, which run_episode builds: open it at the
+            # first frame; the stack closes it when the episode is over.
+            if "video" not in state:
+                state["video"] = stack.enter_context(
+                    StereoOverviewVideo(model, video, fps=cfg.video_fps, eye_size=cfg.eye_size)
                 )
-                wide = dict(width=2 * w, height=2 * h, shadows=False)
-                state["overview"] = stack.enter_context(
-                    render.FrameRenderer(model, "overview", **wide)
-                )
-                state["writer"] = stack.enter_context(
-                    mediapy.VideoWriter(video, shape=(3 * h, 2 * w), fps=cfg.video_fps)
-                )
-                state["n"] = 0
             if state["n"] % stride == 0:
-                pair, overview = state["stereo"].render(data), state["overview"].render(data)
-                state["writer"].add_image(np.concatenate([pair, overview]))
+                state["video"].add(data)
             state["n"] += 1
 
         return run_episode(skill_dir, cfg.scene_seed, 0, eval_cfg, on_frame=frame, spec=spec)
@@ -298,7 +285,6 @@ def _filmed_rollout(skill_dir: Path, spec, eval_cfg, cfg: KnotDemoConfig, video:
 
 def most_winding_group(skill: object) -> int:
     """Id of the group whose merged path turns the most (total absolute heading change)."""
-    import numpy as np
 
     def turning(path: np.ndarray) -> float:
         d = np.diff(path, axis=0)
@@ -310,8 +296,6 @@ def most_winding_group(skill: object) -> int:
 
 def plot_flow_of(skill: object, group_id: int, out: Path) -> dict[str, float]:
     """Instantiate one group as a flow, draw its field mid-way (Fig. 7); return its figures."""
-    import numpy as np
-
     from surgsim.flow import instantiate_group
     from surgsim.plots.flow import plot_flow
 

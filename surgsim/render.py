@@ -28,7 +28,16 @@ from surgsim.errors import SurgsimError
 if TYPE_CHECKING:
     import mujoco
 
-__all__ = ["CAMERA_MODES", "CameraMode", "FrameRenderer", "VideoInfo", "gl_help", "render_video"]
+__all__ = [
+    "CAMERA_MODES",
+    "EYE_SIZE",
+    "CameraMode",
+    "FrameRenderer",
+    "StereoOverviewVideo",
+    "VideoInfo",
+    "gl_help",
+    "render_video",
+]
 
 CameraMode = Literal["overview", "endoscope", "stereo"]
 CAMERA_MODES: tuple[str, ...] = ("overview", "endoscope", "stereo")
@@ -150,6 +159,68 @@ class FrameRenderer:
             self._renderer = None
 
     def __enter__(self) -> FrameRenderer:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+#: (width, height) in pixels of each endoscope eye in the demos' videos.
+EYE_SIZE = (320, 240)
+
+
+class StereoOverviewVideo:
+    """An MP4 whose frames are the endoscope's two eyes side by side above the overview camera
+    at twice an eye's size: the layout of the demos' videos, (3 h, 2 w) pixels for eyes of
+    ``eye_size`` (w, h). Shadows and reflections are off: each frame is three CPU renders.
+
+    Use it as a context manager; :meth:`add` renders ``data`` and appends the frame.
+
+    Raises:
+        SurgsimError: a bad eye size, or no OpenGL backend.
+    """
+
+    def __init__(
+        self, model: mujoco.MjModel, out: Path, *, fps: int, eye_size: tuple[int, int] = EYE_SIZE
+    ) -> None:
+        import contextlib
+
+        import imageio_ffmpeg
+        import mediapy
+
+        mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
+        w, h = eye_size
+        self._stack = contextlib.ExitStack()
+        try:
+            self._eyes = self._stack.enter_context(
+                FrameRenderer(model, "stereo", width=w, height=h, shadows=False)
+            )
+            self._overview = self._stack.enter_context(
+                FrameRenderer(model, "overview", width=2 * w, height=2 * h, shadows=False)
+            )
+            self._writer = self._stack.enter_context(
+                mediapy.VideoWriter(Path(out), shape=(3 * h, 2 * w), fps=fps)
+            )
+        except BaseException:
+            self._stack.close()
+            raise
+
+    def add(self, data: mujoco.MjData) -> None:
+        """Render the state in ``data`` and append it as the next frame."""
+        self._writer.add_image(
+            np.concatenate([self._eyes.render(data), self._overview.render(data)])
+        )
+
+    def close(self) -> None:
+        """Finish the file and release the renderers (idempotent)."""
+        self._stack.close()
+
+    def __enter__(self) -> StereoOverviewVideo:
         return self
 
     def __exit__(

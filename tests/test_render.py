@@ -169,3 +169,22 @@ def test_missing_gl_backend_gives_a_clear_error(tmp_path: Path) -> None:
     )
     assert result.returncode == 2, result.stderr
     assert "libosmesa6" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_stereo_overview_video_puts_the_eyes_above_the_overview(tmp_path: Path) -> None:
+    from surgsim.render import StereoOverviewVideo
+    from surgsim.sim.light import LightScene
+
+    scene = LightScene()
+    out = tmp_path / "pair.mp4"
+    with StereoOverviewVideo(scene.model, out, fps=10, eye_size=(64, 48)) as video:
+        for _ in range(3):
+            scene.step(5)
+            video.add(scene.data)
+    frames = imageio_ffmpeg.read_frames(str(out))
+    meta = next(frames)
+    assert meta["size"] == (128, 144) and meta["fps"] == 10  # (2 w, 3 h)
+    assert sum(1 for _ in frames) == 3
+    with pytest.raises(SurgsimError, match="width"):
+        StereoOverviewVideo(scene.model, tmp_path / "bad.mp4", fps=10, eye_size=(63, 48))
+    assert not (tmp_path / "bad.mp4").exists()

@@ -150,8 +150,6 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-#: Video layout of ``--scripted``: each endoscope eye at this size, the overview twice as large.
-EYE_WIDTH, EYE_HEIGHT = 320, 240
 VIDEO_FPS = 15  # the knot moves slowly; each frame is three CPU-rendered images
 
 
@@ -166,10 +164,6 @@ def _run_scripted(args: argparse.Namespace) -> int:
         raise SurgsimError(f"--video: expected a .mp4 file name, got {video}")
     if video.exists() and not args.force:
         raise SurgsimError(f"--video: {video} exists; pass --force to overwrite it")
-    import imageio_ffmpeg
-    import mediapy
-    import numpy as np
-
     from surgsim import render
     from surgsim.tasks.robot import RobotKnotConfig, build_knot_scene, episode_config, tie_knot
 
@@ -181,26 +175,12 @@ def _run_scripted(args: argparse.Namespace) -> int:
         config = dataclasses.replace(config, security=None)
     log = sys.stderr if args.json else sys.stdout
     video.parent.mkdir(parents=True, exist_ok=True)
-    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
     # The renderers need the compiled model before tie_knot builds its own: the same config
     # builds the same model, so frames of tie_knot's data render with this one.
     model = build_knot_scene(config).model
-    shape = (EYE_HEIGHT * 3, EYE_WIDTH * 2)
     print(f"tying the scripted knot on the robots (seed {args.seed}) ...", file=log)
-    with (
-        render.FrameRenderer(
-            model, "stereo", width=EYE_WIDTH, height=EYE_HEIGHT, shadows=False
-        ) as stereo,
-        render.FrameRenderer(
-            model, "overview", width=2 * EYE_WIDTH, height=2 * EYE_HEIGHT, shadows=False
-        ) as overview,
-        mediapy.VideoWriter(video, shape=shape, fps=VIDEO_FPS) as writer,
-    ):
-
-        def frame(_model: object, data: object) -> None:
-            writer.add_image(np.concatenate([stereo.render(data), overview.render(data)], axis=0))
-
-        result = tie_knot(config, on_frame=frame, progress=None)
+    with render.StereoOverviewVideo(model, video, fps=VIDEO_FPS) as film:
+        result = tie_knot(config, on_frame=lambda _model, data: film.add(data), progress=None)
     report = {"video": str(video), "seed": args.seed, **result.summary()}
     print(
         f"knot: {report['knot_name']} ({report['knot_type']}), held the pull test: "

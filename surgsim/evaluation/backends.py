@@ -267,12 +267,7 @@ def run_light(
     run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False, on_step=film)
     for side, (pos, quat) in light_start_poses(scene).items():
         scene.set_gripper(side, pos, quat, 1.0)  # open where they are
-    if on_frame is None:
-        rest(scene, config.settle)
-    else:
-        for k in range(round(config.settle / model.opt.timestep)):
-            scene.step()
-            film(k)
+    rest(scene, config.settle, on_step=None if on_frame is None else film)
     if _unstable(data):
         return failed_result(spec, "unstable", _unstable(data), clock)
     security = SecurityConfig() if config.pull_test else None

@@ -276,6 +276,27 @@ def learn_true_cuts(
     )
 
 
+def _spread(offsets: list[np.ndarray]) -> dict[str, float] | None:
+    """Mean and SD of :func:`end_offsets` arrays (m), and 95th percentile of their size; mm."""
+    if not offsets:
+        return None
+    mm = 1e3 * np.vstack(offsets)
+    return {
+        "mean": round(float(np.mean(mm)), 3),
+        "sd": round(float(np.std(mm)), 3),
+        "p95_abs": round(float(np.percentile(np.abs(mm), 95)), 3),
+    }
+
+
+def _cut_short(label: str) -> dict[str, float]:
+    """:func:`end_sensitivity` of a template cut 0.1 mm short, in percent and degrees."""
+    scale, angle = end_sensitivity(template(label).points, 1e-4)
+    return {
+        "scale_percent": round(100.0 * scale, 3),
+        "rotation_deg": round(float(np.degrees(angle)), 3),
+    }
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Learn each set end to end and print the figures as JSON."""
     from surgsim.demonstration.synthetic import SyntheticConfig, synthetic_demonstrations
@@ -327,26 +348,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "relative_to_first_member": {"within_1_percent_and_1_degree": within(errors)}
         | summary(errors),
         "member_against_group_gauge": {"within_1_percent_and_1_degree": within(own)} | summary(own),
-        "found_ends_along_path_mm": None
-        if not offsets
-        else {
-            "mean": round(1e3 * float(np.mean(np.vstack(offsets))), 3),
-            "sd": round(1e3 * float(np.std(np.vstack(offsets))), 3),
-            "p95_abs": round(1e3 * float(np.percentile(np.abs(np.vstack(offsets)), 95)), 3),
-        },
-        "one_end_cut_0.1_mm_short": {
-            label: dict(
-                zip(
-                    ("scale_percent", "rotation_deg"),
-                    (
-                        round(100.0 * a, 3) if i == 0 else round(float(np.degrees(a)), 3)
-                        for i, a in enumerate(end_sensitivity(template(label).points, 1e-4))
-                    ),
-                    strict=True,
-                )
-            )
-            for label in PRIMITIVE_LABELS
-        },
+        "found_ends_along_path_mm": _spread(offsets),
+        "one_end_cut_0.1_mm_short": {label: _cut_short(label) for label in PRIMITIVE_LABELS},
     }
     json.dump(report, sys.stdout, indent=2)
     print()

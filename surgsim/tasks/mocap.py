@@ -185,9 +185,16 @@ def open_jaws(scene: LightScene) -> None:
         scene.set_gripper(side, d.mocap_pos[mocap].copy(), d.mocap_quat[mocap].copy(), 1.0)
 
 
-def rest(scene: LightScene, seconds: float) -> None:
-    """Hold both grippers where they are for ``seconds`` of simulated time."""
-    scene.step(round(seconds / scene.model.opt.timestep))
+def rest(scene: LightScene, seconds: float, on_step: Callable[[int], None] | None = None) -> None:
+    """Hold both grippers where they are for ``seconds`` of simulated time; ``on_step`` is
+    called with the step's index (from 0) after each physics step (e.g. to render)."""
+    n = round(seconds / scene.model.opt.timestep)
+    if on_step is None:
+        scene.step(n)
+        return
+    for k in range(n):
+        scene.step()
+        on_step(k)
 
 
 #: Where the left hand takes the long end (thread length from the tissue exit) and the right
