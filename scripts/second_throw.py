@@ -1,0 +1,125 @@
+"""Watch the scripted knot's second throw: how the tail winds about the long end, and whether
+the thread passes through itself.
+
+    .venv/bin/python scripts/second_throw.py --seed 4 [--plot out/second_throw_4.png]
+
+Runs the open-loop scripted tie of ``python -m surgsim.tasks.mocap`` for one seed (its tissue
+pose and variation) up to the end of the second throw. From the second throw's lift on it
+samples, every 0.25 s of plan time, the Gauss linking integral between the tail and the long
+end, each taken from the tissue to the vertex its jaws hold
+(:func:`surgsim.scoring.gauss_linking`), and the knot read (:func:`surgsim.scoring.score_knot`)
+on the whole thread and on the thread between the jaws;
+through the pull and tighten it takes the thread's closest approach to itself at every physics
+step (:func:`surgsim.scoring.closest_approach`; below the thread's 0.8 mm diameter by more
+than the contacts' give, the thread would be passing through itself). It prints one JSON
+object; ``--plot`` draws the linking against time with the phases marked.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seed", type=int, default=4)
+    parser.add_argument("--plot", type=Path, default=None, help="PNG of the linking over time")
+    args = parser.parse_args()
+
+    from surgsim.scoring import closest_approach, gauss_linking, score_knot
+    from surgsim.sim.light import LightScene
+    from surgsim.tasks.mocap import _varied_config, execute_plan, light_knot_plan
+    from surgsim.tasks.scripted import KnotParams
+
+    scene = LightScene(_varied_config(args.seed, True))
+    m, d = scene.model, scene.data
+    knot = light_knot_plan(scene, KnotParams(seed=args.seed))
+    phases = {p.name: p for p in knot.phases}
+    end = min(phases["throw1/dwell_tight"].end, float(knot.plan.arms["left"].t[-1]))
+    entry, exit_ = scene.suture.held_vertices[0], scene.suture.held_vertices[-1]
+    dt = m.opt.timestep
+
+    def held_span() -> tuple[int, int]:
+        """The vertices the right and left jaws hold (the thread's ends when they hold none)."""
+        held = {side: scene.grasps[side].held(m, d) for side in ("left", "right")}
+        left = held["left"].vertex if held["left"] and held["left"].kind == "thread" else None
+        right = held["right"].vertex if held["right"] and held["right"].kind == "thread" else 0
+        return right, len(scene.thread_points()) - 1 if left is None else left
+
+    def strands() -> tuple[np.ndarray, np.ndarray]:
+        pts = scene.thread_points()
+        right, left = held_span()
+        return pts[right : entry + 1], pts[exit_ : left + 1]
+
+    start = phases["throw1/lift"].start
+    pull = phases["throw1/pull"].start
+    execute_plan(scene, knot.plan, until=start, progress=False)
+    closest = {"distance_mm": np.inf, "t": None}
+
+    def watch(k: int) -> None:
+        if (k + 1) * dt >= pull:
+            a = closest_approach(scene.thread_points())
+            if a.distance * 1e3 < closest["distance_mm"]:
+                closest.update(distance_mm=a.distance * 1e3, t=round((k + 1) * dt, 3))
+
+    series = []
+    since = start
+    for t in np.arange(start + 0.25, end, 0.25):
+        execute_plan(scene, knot.plan, since=since, until=float(t), progress=False, on_step=watch)
+        since = float(t)
+        name = next(p.name for p in knot.phases if p.start <= t < p.end)
+        series.append(
+            {
+                "t": round(float(t), 2),
+                "phase": name,
+                "linking": round(gauss_linking(*strands()), 3),
+                "knot": score_knot(scene.thread_points()).knot_type,
+                # The thread between the jaws only: what the hands' strands tie, without
+                # the long end's free part beyond the left jaws.
+                "knot_between_jaws": score_knot(
+                    scene.thread_points()[held_span()[0] : held_span()[1] + 1]
+                ).knot_type,
+            }
+        )
+    report = {
+        "seed": args.seed,
+        "linking_at_lift": series[0]["linking"],
+        "linking_at_wind_end": next(
+            s["linking"] for s in reversed(series) if s["t"] <= phases["throw1/wind"].end
+        ),
+        "linking_at_end": series[-1]["linking"],
+        "knot_at_end": series[-1]["knot"],
+        "closest_approach_in_pull_mm": round(closest["distance_mm"], 3),
+        "closest_approach_at_s": closest["t"],
+        "series": series,
+    }
+    print(json.dumps(report))
+    if args.plot is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(8, 3.2))
+        ax.plot([s["t"] for s in series], [s["linking"] for s in series], "-o", ms=3)
+        for p in knot.phases:
+            kind = p.name.split("/")[-1]
+            if p.name.startswith("throw1/") and p.start >= start and not kind.startswith("dwell"):
+                ax.axvline(p.start, color="0.8", lw=0.8)
+                ax.text(p.start, ax.get_ylim()[1], kind, fontsize=7, va="top")
+        ax.set_xlim(start, end)
+        ax.set_xlabel("plan time (s)")
+        ax.set_ylabel("linking, tail / long end")
+        ax.set_title(f"seed {args.seed}: second throw, knot at its end {series[-1]['knot']}")
+        fig.tight_layout()
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(args.plot, dpi=120)
+        print(f"wrote {args.plot}")
+
+
+if __name__ == "__main__":
+    main()
