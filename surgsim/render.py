@@ -18,7 +18,7 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType, TracebackType
-from typing import TYPE_CHECKING, Literal, NamedTuple
+from typing import TYPE_CHECKING, Literal, NamedTuple, Self
 
 import numpy as np
 from tqdm import tqdm
@@ -88,7 +88,26 @@ def _endoscope_cameras(model: mujoco.MjModel) -> tuple[int, int]:
     return left[0], right[0]
 
 
-class FrameRenderer:
+class _Closing:
+    """A context manager whose exit calls ``close()`` (the renderers and writers here hold GL
+    contexts or open files that must be released, OSMesa raising at exit otherwise)."""
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+class FrameRenderer(_Closing):
     """Renders RGB frames of one camera mode; a context manager that closes its renderer.
 
     Args:
@@ -158,23 +177,12 @@ class FrameRenderer:
             renderer.close()
             self._renderer = None
 
-    def __enter__(self) -> FrameRenderer:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
-
 
 #: (width, height) in pixels of each endoscope eye in the demos' videos.
 EYE_SIZE = (320, 240)
 
 
-class StereoOverviewVideo:
+class StereoOverviewVideo(_Closing):
     """An MP4 whose frames are the endoscope's two eyes side by side above the overview camera
     at twice an eye's size: the layout of the demos' videos, (3 h, 2 w) pixels for eyes of
     ``eye_size`` (w, h). Shadows and reflections are off: each frame is three CPU renders.
@@ -219,17 +227,6 @@ class StereoOverviewVideo:
     def close(self) -> None:
         """Finish the file and release the renderers (idempotent)."""
         self._stack.close()
-
-    def __enter__(self) -> StereoOverviewVideo:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 def render_video(
