@@ -32,28 +32,37 @@ def main() -> None:
 
     from surgsim.scoring import closest_approach, gauss_linking, score_knot
     from surgsim.sim.light import LightScene
-    from surgsim.tasks.mocap import _varied_config, execute_plan, light_knot_plan
+    from surgsim.tasks.mocap import (
+        execute_plan,
+        held_thread_vertex,
+        light_knot_plan,
+        varied_config,
+    )
     from surgsim.tasks.scripted import KnotParams
 
-    scene = LightScene(_varied_config(args.seed, True))
-    m, d = scene.model, scene.data
+    scene = LightScene(varied_config(args.seed))
     knot = light_knot_plan(scene, KnotParams(seed=args.seed))
     phases = {p.name: p for p in knot.phases}
     end = min(phases["throw1/dwell_tight"].end, float(knot.plan.arms["left"].t[-1]))
     entry, exit_ = scene.suture.held_vertices[0], scene.suture.held_vertices[-1]
-    dt = m.opt.timestep
+    dt = scene.model.opt.timestep
 
-    def held_span() -> tuple[int, int]:
-        """The vertices the right and left jaws hold (the thread's ends when they hold none)."""
-        held = {side: scene.grasps[side].held(m, d) for side in ("left", "right")}
-        left = held["left"].vertex if held["left"] and held["left"].kind == "thread" else None
-        right = held["right"].vertex if held["right"] and held["right"].kind == "thread" else 0
-        return right, len(scene.thread_points()) - 1 if left is None else left
-
-    def strands() -> tuple[np.ndarray, np.ndarray]:
+    def sample(t: float) -> dict[str, object]:
+        """Linking of the tail and the long end (each from the tissue to its jaws; the long
+        end to the needle when the left jaws hold no thread) and the knots read."""
         pts = scene.thread_points()
-        right, left = held_span()
-        return pts[right : entry + 1], pts[exit_ : left + 1]
+        right = held_thread_vertex(scene, "right") or 0
+        left = held_thread_vertex(scene, "left")
+        left = len(pts) - 1 if left is None else left
+        return {
+            "t": round(t, 2),
+            "phase": next(p.name for p in knot.phases if p.start <= t < p.end),
+            "linking": round(gauss_linking(pts[right : entry + 1], pts[exit_ : left + 1]), 3),
+            "knot": score_knot(pts).knot_type,
+            # The thread between the jaws only: what the hands' strands tie, without the long
+            # end's free part beyond the left jaws.
+            "knot_between_jaws": score_knot(pts[right : left + 1]).knot_type,
+        }
 
     start = phases["throw1/lift"].start
     pull = phases["throw1/pull"].start
@@ -71,20 +80,7 @@ def main() -> None:
     for t in np.arange(start + 0.25, end, 0.25):
         execute_plan(scene, knot.plan, since=since, until=float(t), progress=False, on_step=watch)
         since = float(t)
-        name = next(p.name for p in knot.phases if p.start <= t < p.end)
-        series.append(
-            {
-                "t": round(float(t), 2),
-                "phase": name,
-                "linking": round(gauss_linking(*strands()), 3),
-                "knot": score_knot(scene.thread_points()).knot_type,
-                # The thread between the jaws only: what the hands' strands tie, without
-                # the long end's free part beyond the left jaws.
-                "knot_between_jaws": score_knot(
-                    scene.thread_points()[held_span()[0] : held_span()[1] + 1]
-                ).knot_type,
-            }
-        )
+        series.append(sample(float(t)))
     report = {
         "seed": args.seed,
         "linking_at_lift": series[0]["linking"],

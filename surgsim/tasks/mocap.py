@@ -28,12 +28,14 @@ __all__ = [
     "LightKnotResult",
     "crossings",
     "execute_plan",
+    "held_thread_vertex",
     "light_knot_plan",
     "long_end_offset",
     "open_jaws",
     "rest",
     "tie_light_knot",
     "tie_scripted",
+    "varied_config",
 ]
 
 
@@ -265,6 +267,13 @@ def light_knot_plan(
     return scripted_knot(_scene_params(scene, params), **inputs, wrap_shift=wrap_shift)
 
 
+def held_thread_vertex(scene: LightScene, side: str) -> int | None:
+    """Index of the thread vertex the ``side`` gripper's jaws hold, ``None`` when they hold
+    no thread (open, or holding the needle)."""
+    held = scene.grasps[side].held(scene.model, scene.data)
+    return held.vertex if held is not None and held.kind == "thread" else None
+
+
 #: Largest correction of a wind circle the closed-loop expert makes (m); a long end seen
 #: farther off is taken as a misreading, and the circle is left where it was planned.
 MAX_WRAP_SHIFT = 0.004
@@ -279,11 +288,10 @@ def long_end_offset(scene: LightScene, params: KnotParams, k: int) -> np.ndarray
     """
     from surgsim.tasks.scripted import wrap_circle
 
-    m, d = scene.model, scene.data
     centre, axis, _ = wrap_circle(params, k)
     pts = scene.thread_points()
-    held = scene.grasps["left"].held(m, d)
-    end = held.vertex if held is not None and held.kind == "thread" else len(pts) - 1
+    held = held_thread_vertex(scene, "left")
+    end = len(pts) - 1 if held is None else held
     strand = pts[scene.suture.held_vertices[-1] : end + 1]
     h = (strand - centre) @ axis
     best = None
@@ -397,7 +405,7 @@ def crossings(a: np.ndarray, b: np.ndarray, normal: np.ndarray) -> Crossings:
     return Crossings(len(i), int(np.sum(sign)))
 
 
-def _varied_config(seed: int, vary: bool) -> LightConfig:
+def varied_config(seed: int, vary: bool = True) -> LightConfig:
     """Light scene whose stitch pose is varied by ``seed``: yaw +-25 deg, position +-5 mm."""
     if not vary:
         return LightConfig()
@@ -480,7 +488,7 @@ def tie_light_knot(
     from surgsim.scoring import SecurityConfig, score_suture
 
     base = dataclasses.replace(params or KnotParams(), seed=seed)
-    scene = LightScene(_varied_config(seed, vary))
+    scene = LightScene(varied_config(seed, vary))
     knot, result = tie_scripted(scene, base, closed_loop=closed_loop, progress=progress)
     m, d = scene.model, scene.data
     if not result.unstable:
