@@ -26,7 +26,7 @@ import numpy as np
 
 from surgsim.errors import SurgsimError
 
-__all__ = ["Grasp", "GraspConfig", "Held", "declare_grasp"]
+__all__ = ["Grasp", "GraspConfig", "GraspState", "Held", "declare_grasp"]
 
 
 @dataclass(frozen=True)
@@ -106,6 +106,22 @@ def declare_grasp(
             solref=[cfg.timeconst, 1.0],
             solimp=solimp,
         )
+
+
+class GraspState(NamedTuple):
+    """What of a grasp lives outside ``data`` (see :meth:`Grasp.state`).
+
+    Attributes:
+        thread_vertex_body: the body the thread connect targets (``model.eq_obj2id``).
+        thread_anchor: (6,) the connect's anchors (``model.eq_data[:6]``), m.
+        needle_weld: (11,) the needle weld's data (``model.eq_data``).
+        was_closed: whether the jaws were closed at the last update (``None`` before any).
+    """
+
+    thread_vertex_body: int
+    thread_anchor: np.ndarray
+    needle_weld: np.ndarray
+    was_closed: bool | None
 
 
 class Grasp:
@@ -247,6 +263,26 @@ class Grasp:
         else:
             model.geom_contype[self._geoms] = 0
             model.geom_conaffinity[self._geoms] = 0
+
+    def state(self, model: mujoco.MjModel) -> GraspState:
+        """The grasp's state kept in the model and in this object; with ``data``'s own state
+        (``mujoco.mj_getState``, which holds ``eq_active``) it is all a checkpoint needs."""
+        return GraspState(
+            int(model.eq_obj2id[self._thread_eq]),
+            model.eq_data[self._thread_eq, :6].copy(),
+            model.eq_data[self._needle_eq, :11].copy(),
+            self._was_closed,
+        )
+
+    def set_state(self, model: mujoco.MjModel, data: mujoco.MjData, state: GraspState) -> None:
+        """Restore :meth:`state` after ``data``'s own state was restored: the equalities'
+        targets and anchors, the jaws' collisions (off while something is held, as
+        :meth:`engage` leaves them) and the open/closed memory that decides engaging."""
+        model.eq_obj2id[self._thread_eq] = state.thread_vertex_body
+        model.eq_data[self._thread_eq, :6] = state.thread_anchor
+        model.eq_data[self._needle_eq, :11] = state.needle_weld
+        self._collide(model, self.held(model, data) is None)
+        self._was_closed = state.was_closed
 
     def anchor_error(self, model: mujoco.MjModel, data: mujoco.MjData) -> float:
         """Distance between the grasped point and where the jaw holds it (m); 0 if nothing is

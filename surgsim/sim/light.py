@@ -21,7 +21,7 @@ import mujoco
 import numpy as np
 
 from surgsim.errors import SurgsimError
-from surgsim.sim.grasp import Grasp, GraspConfig, declare_grasp
+from surgsim.sim.grasp import Grasp, GraspConfig, GraspState, declare_grasp
 from surgsim.sim.suture import (
     INSTRUMENT_CONTACT,
     TISSUE_CONTACT,
@@ -35,6 +35,7 @@ __all__ = [
     "JAW_OPEN",
     "JAW_SQUEEZE",
     "SIDES",
+    "LightCheckpoint",
     "LightConfig",
     "LightScene",
     "build_light_spec",
@@ -253,6 +254,27 @@ def build_light_spec(config: LightConfig | None = None) -> tuple[mujoco.MjSpec, 
     return spec, handles
 
 
+#: What of ``data`` a checkpoint keeps: all that the next step depends on (positions,
+#: velocities, actuator and mocap commands, active equalities, the solver's warm start), so a
+#: restored run continues bit for bit.
+_CHECKPOINT_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
+@dataclass(frozen=True, eq=False)
+class LightCheckpoint:
+    """A saved moment of a light scene (:meth:`LightScene.checkpoint`); picklable.
+
+    Attributes:
+        state: MuJoCo's integration state (``mj_getState`` with ``mjSTATE_INTEGRATION``).
+        grasps: per side, the grasp's state outside ``data``.
+        config: the options of the scene it was taken from.
+    """
+
+    state: np.ndarray
+    grasps: dict[str, GraspState]
+    config: LightConfig
+
+
 class LightScene:
     """The compiled light scene with its grasps.
 
@@ -312,6 +334,32 @@ class LightScene:
             raise SurgsimError("LightScene.reset: the left gripper did not reach the needle")
         for grasp in self.grasps.values():
             grasp.update(m, d)
+
+    def checkpoint(self) -> LightCheckpoint:
+        """Save the scene's moment; :meth:`restore` returns to it, and the run from there is
+        the same, step for step, as the run from here (to try variations from one state)."""
+        m, d = self.model, self.data
+        state = np.empty(mujoco.mj_stateSize(m, _CHECKPOINT_STATE))
+        mujoco.mj_getState(m, d, state, _CHECKPOINT_STATE)
+        grasps = {side: grasp.state(m) for side, grasp in self.grasps.items()}
+        return LightCheckpoint(state, grasps, self.config)
+
+    def restore(self, checkpoint: LightCheckpoint) -> None:
+        """Return to a :meth:`checkpoint` of a scene built with the same options.
+
+        Raises:
+            SurgsimError: when the checkpoint comes from a scene with other options.
+        """
+        if checkpoint.config != self.config:
+            raise SurgsimError(
+                "LightScene.restore: the checkpoint was taken in a scene with other options "
+                f"({checkpoint.config!r}, this scene has {self.config!r})"
+            )
+        m, d = self.model, self.data
+        mujoco.mj_setState(m, d, checkpoint.state, _CHECKPOINT_STATE)
+        for side, grasp in self.grasps.items():
+            grasp.set_state(m, d, checkpoint.grasps[side])
+        mujoco.mj_forward(m, d)
 
     def set_gripper(self, side: str, pos: np.ndarray, quat: np.ndarray, jaw: float) -> None:
         """Command one gripper: tool-tip target position (3,) in m, orientation (4,)
