@@ -32,7 +32,12 @@ import numpy as np
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=4)
-    parser.add_argument("--plot", type=Path, default=None, help="PNG of the linking over time")
+    parser.add_argument(
+        "--plot",
+        type=Path,
+        default=None,
+        help="PNG: the linking over time, the thread at the wind's start",
+    )
     args = parser.parse_args()
 
     from surgsim.control.so3 import quat_to_mat
@@ -55,9 +60,10 @@ def main() -> None:
     dt = scene.model.opt.timestep
     radius = scene.suture.config.radius
 
-    def at_wind_start() -> dict[str, object]:
+    def at_wind_start() -> tuple[dict[str, object], dict[str, np.ndarray | int]]:
         """Where the long end lies as the wind begins: its height over the pad where it
-        crosses the planned circle's plane, and the tail vertices it lies on."""
+        crosses the planned circle's plane, and the tail vertices it lies on; and, for the
+        plot, the thread (stitch frame, m), the left jaws' vertex and the circle's centre."""
         rot = quat_to_mat(np.asarray(knot.params.stitch_quat, dtype=float))
         local = (scene.thread_points() - np.asarray(knot.params.stitch_pos)) @ rot
         centre = rot.T @ (wrap_circle(knot.params, 1)[0] - np.asarray(knot.params.stitch_pos))
@@ -74,13 +80,13 @@ def main() -> None:
             # A tail vertex within a thread diameter sideways and below: the long end lies on it.
             if gap[j] < 2 * radius and tail[j, 2] < local[i, 2] - radius:
                 on_tail.append([i, j, round(1e3 * float(local[i, 2]), 2)])
-        shape.update(local=local, left=left, centre=centre)
-        return {
+        report = {
             "long_end_height_at_wrap_mm": None
             if offset is None
             else round(1e3 * float(centre[2] + offset[2]), 2),
             "long_end_on_tail": on_tail,
         }
+        return report, {"local": local, "left": left, "centre": centre}
 
     def sample(t: float) -> dict[str, object]:
         """Linking of the tail and the long end (each from the tissue to its jaws; the long
@@ -114,12 +120,12 @@ def main() -> None:
     since = start
     wind = phases["throw1/wind"].start
     wind_start: dict[str, object] = {}
-    shape: dict[str, object] = {}  # the thread at the wind's start, for the plot
+    shape: dict[str, np.ndarray | int] = {}  # the thread at the wind's start, for the plot
     for t in np.arange(start + 0.25, end, 0.25):
         if since < wind <= t:
             execute_plan(scene, knot.plan, since=since, until=wind, progress=False)
             since = wind
-            wind_start = at_wind_start()
+            wind_start, shape = at_wind_start()
         execute_plan(scene, knot.plan, since=since, until=float(t), progress=False, on_step=watch)
         since = float(t)
         series.append(sample(float(t)))
@@ -156,8 +162,11 @@ def main() -> None:
         ax.set_ylabel("linking, tail / long end")
         ax.set_title(f"seed {args.seed}: second throw, knot at its end {series[-1]['knot']}")
         # The thread as the wind begins, in the stitch frame: from above and from the side.
-        pts, left = 1e3 * np.asarray(shape["local"]), int(shape["left"])  # type: ignore[arg-type]
-        for col, (a, b, view) in enumerate(((0, 1, "from above: y"), (0, 2, "from the side: z"))):
+        pts, left = 1e3 * np.asarray(shape["local"]), int(shape["left"])
+        centre = 1e3 * np.asarray(shape["centre"])
+        views = ((1, "from above", "y (mm)", (-20, 8)), (2, "from the side", "z (mm)", (-1, 10)))
+        for col, (b, title, ylabel, ylim) in enumerate(views):
+            a = 0  # the stitch frame's x on the horizontal axis
             ax = fig.add_subplot(2, 2, 3 + col)
             ax.plot(pts[: entry + 1, a], pts[: entry + 1, b], "-", color="tab:red", label="tail")
             ax.plot(pts[entry : exit_ + 1, a], pts[entry : exit_ + 1, b], "-k", label="bite")
@@ -165,18 +174,17 @@ def main() -> None:
                 pts[exit_ : left + 1, a], pts[exit_ : left + 1, b], "-", color="tab:blue",
                 label="long end to the left jaws",
             )  # fmt: skip
-            centre = 1e3 * np.asarray(shape["centre"])
             ax.plot(centre[a], centre[b], "+", color="0.3", ms=9, label="planned wrap's centre")
             for i, j, _ in wind_start["long_end_on_tail"]:  # type: ignore[union-attr]
                 ax.plot(*pts[i, [a, b]], "o", mfc="none", color="tab:blue", ms=7)
                 ax.plot(*pts[j, [a, b]], "x", color="tab:red", ms=6)
             ax.set_xlim(-30, 10)
-            ax.set_ylim((-20, 8) if b == 1 else (-1, 10))
+            ax.set_ylim(*ylim)
             ax.set_aspect("equal")
             ax.grid(alpha=0.3)
             ax.set_xlabel("x (mm)")
-            ax.set_ylabel(view.split(": ")[1] + " (mm)")
-            ax.set_title(f"at the wind's start, {view.split(':')[0]}", fontsize=9)
+            ax.set_ylabel(ylabel)
+            ax.set_title(f"at the wind's start, {title}", fontsize=9)
             if col == 0:
                 ax.legend(fontsize=7, loc="lower right")
         fig.tight_layout()
