@@ -59,9 +59,10 @@ def _run(seed: int, tail_lay: tuple[float, float, float]) -> dict[str, object]:
 
     params = KnotParams(seed=seed)
     scene = LightScene(varied_config(seed))
+    # Both plans from the scene's start state, before it runs.
     planned = light_knot_plan(scene, params)
     with _tail_lay(np.asarray(tail_lay)):
-        varied = light_knot_plan(LightScene(varied_config(seed)), params)
+        varied = light_knot_plan(scene, params)
     lay = next(p.start for p in planned.phases if p.name == "throw1/lay")
     n = int(np.searchsorted(planned.plan.arms["left"].t, lay))
     for side in ("left", "right"):

@@ -113,14 +113,14 @@ class GraspState(NamedTuple):
 
     Attributes:
         thread_vertex_body: the body the thread connect targets (``model.eq_obj2id``).
-        thread_anchor: (6,) the connect's anchors (``model.eq_data[:6]``), m.
-        needle_weld: (11,) the needle weld's data (``model.eq_data``).
+        thread_data: the connect's row of ``model.eq_data`` (its anchors, m).
+        needle_data: the needle weld's row of ``model.eq_data`` (anchor, relative pose).
         was_closed: whether the jaws were closed at the last update (``None`` before any).
     """
 
     thread_vertex_body: int
-    thread_anchor: np.ndarray
-    needle_weld: np.ndarray
+    thread_data: np.ndarray
+    needle_data: np.ndarray
     was_closed: bool | None
 
 
@@ -269,8 +269,8 @@ class Grasp:
         (``mujoco.mj_getState``, which holds ``eq_active``) it is all a checkpoint needs."""
         return GraspState(
             int(model.eq_obj2id[self._thread_eq]),
-            model.eq_data[self._thread_eq, :6].copy(),
-            model.eq_data[self._needle_eq, :11].copy(),
+            model.eq_data[self._thread_eq].copy(),
+            model.eq_data[self._needle_eq].copy(),
             self._was_closed,
         )
 
@@ -279,8 +279,8 @@ class Grasp:
         targets and anchors, the jaws' collisions (off while something is held, as
         :meth:`engage` leaves them) and the open/closed memory that decides engaging."""
         model.eq_obj2id[self._thread_eq] = state.thread_vertex_body
-        model.eq_data[self._thread_eq, :6] = state.thread_anchor
-        model.eq_data[self._needle_eq, :11] = state.needle_weld
+        model.eq_data[self._thread_eq] = state.thread_data
+        model.eq_data[self._needle_eq] = state.needle_data
         self._collide(model, self.held(model, data) is None)
         self._was_closed = state.was_closed
 
