@@ -31,6 +31,7 @@ from typing import TextIO
 import numpy as np
 
 from surgsim.errors import SurgsimError
+from surgsim.provenance import software_versions
 from surgsim.render import EYE_SIZE
 
 __all__ = [
@@ -66,7 +67,7 @@ class KnotDemoConfig:
         eye_size: (width, height) of each endoscope eye in pixels; the overview is twice that.
     """
 
-    demo_seeds: tuple[int, ...] = (8, 12)
+    demo_seeds: tuple[int, ...] = (12, 13)
     scene_seed: int = 1
     workers: int = 2
     video_fps: int = 15
@@ -225,6 +226,7 @@ def knot_demo(
         "files": {k: str(v) for k, v in files.items()},
         "wall_seconds": timing,
         "config": dataclasses.asdict(cfg),
+        "versions": software_versions(),
     }
     files["report"].write_text(json.dumps(report, indent=1) + "\n")
     print(f"4. report -> {files['report']} ({timing['total']:.0f} s in all)", file=log)

@@ -39,6 +39,7 @@ def test_eval_json_and_out_file(
                 "episodes"):  # fmt: skip
         assert key in summary
     assert summary["episodes"] == 1 and "results" not in summary
+    assert summary["versions"]["mujoco"]  # what the figures were measured with
     written = json.loads(out.read_text())
     assert len(written["results"]) == 1
     # No silent overwrite.

@@ -28,10 +28,10 @@
     <default class="heart">
       <site group="5" rgba="0 1 0 1"/>
       <default class="heart/visual">
-        <geom contype="0" conaffinity="0" group="2"/>
+        <geom contype="0" conaffinity="0" group="2" mass="0"/>
       </default>
       <default class="heart/collision">
-        <geom conaffinity="0" group="3" friction="0.8 0.01 0.001" solref="0.004" margin="0.001"/>
+        <geom conaffinity="0" group="3" friction="0.8 0.01 0.001" solref="0.004" margin="0.001" mass="0"/>
       </default>
     </default>
     <default class="gantry">
@@ -46,13 +46,13 @@
     <default class="ribcage">
       <site size="0.004 0.005 0.005" group="5" rgba="1 1 0 1"/>
       <default class="ribcage/visual">
-        <geom size="0.006 0 0" type="capsule" contype="0" conaffinity="0" group="2" material="ribcage/bone"/>
+        <geom size="0.006 0 0" type="capsule" contype="0" conaffinity="0" group="2" mass="0" material="ribcage/bone"/>
       </default>
       <default class="ribcage/collision">
-        <geom size="0.006 0 0" type="capsule" conaffinity="0" group="3"/>
+        <geom size="0.006 0 0" type="capsule" conaffinity="0" group="3" mass="0"/>
       </default>
       <default class="ribcage/port">
-        <geom type="mesh" contype="0" conaffinity="0" group="2" material="ribcage/port" mesh="ribcage/port_ring"/>
+        <geom type="mesh" contype="0" conaffinity="0" group="2" mass="0" material="ribcage/port" mesh="ribcage/port_ring"/>
       </default>
     </default>
     <default class="arm0/main">
@@ -161,10 +161,10 @@
         <site group="5" rgba="0 0.6 1 1"/>
         <camera fovy="70"/>
         <default class="arm3/endoscope/visual">
-          <geom type="cylinder" contype="0" conaffinity="0" group="2"/>
+          <geom type="cylinder" contype="0" conaffinity="0" group="2" mass="0"/>
         </default>
         <default class="arm3/endoscope/collision">
-          <geom type="capsule" contype="4" group="3"/>
+          <geom type="capsule" contype="4" group="3" mass="0"/>
         </default>
       </default>
     </default>
@@ -229,18 +229,18 @@
     </body>
     <body name="heart" childclass="heart" pos="0 0 1">
       <inertial pos="0 0 -0.046" mass="0.45" diaginertia="0.00033 0.00045 0.00049"/>
-      <geom name="ventricles" class="heart/visual" size="0.058 0.045 0.04" pos="0 0 -0.046" quat="0.992198 0 0.124675 0" type="ellipsoid" mass="0" material="heart/muscle"/>
-      <geom name="atria" class="heart/visual" size="0.032 0.042 0.03" pos="-0.05 0 -0.036" type="ellipsoid" mass="0" material="heart/muscle"/>
-      <geom name="aorta" class="heart/visual" size="0.011 0.0241091" pos="-0.0575 0.015 0" quat="0.291923 0.355214 0.888034 0" type="capsule" mass="0" material="heart/vessel"/>
-      <geom name="pulmonary_artery" class="heart/visual" size="0.01 0.0227761" pos="-0.0525 -0.0225 -0.0025" quat="0.340331 -0.483783 0.806306 0" type="capsule" mass="0" material="heart/vessel"/>
-      <geom name="coronary_fat" class="heart/visual" size="0.006 0.04" pos="-0.028 0 -0.03" quat="0.707107 0.707107 0 0" type="capsule" mass="0" material="heart/fat"/>
-      <geom name="ventricles_collision" class="heart/collision" size="0.058 0.045 0.04" pos="0 0 -0.046" quat="0.992198 0 0.124675 0" type="ellipsoid" mass="0"/>
-      <geom name="stand_post" class="heart/visual" size="0.012 0.0575" pos="0 0 -0.1375" type="cylinder" mass="0" material="heart/stand"/>
-      <geom name="stand_foot" class="heart/visual" size="0.05 0.0025" pos="0 0 -0.1975" type="cylinder" mass="0" material="heart/stand"/>
+      <geom name="ventricles" class="heart/visual" size="0.058 0.045 0.04" pos="0 0 -0.046" quat="0.992198 0 0.124675 0" type="ellipsoid" material="heart/muscle"/>
+      <geom name="atria" class="heart/visual" size="0.032 0.042 0.03" pos="-0.05 0 -0.036" type="ellipsoid" material="heart/muscle"/>
+      <geom name="aorta" class="heart/visual" size="0.011 0.0241091" pos="-0.0575 0.015 0" quat="0.291923 0.355214 0.888034 0" type="capsule" material="heart/vessel"/>
+      <geom name="pulmonary_artery" class="heart/visual" size="0.01 0.0227761" pos="-0.0525 -0.0225 -0.0025" quat="0.340331 -0.483783 0.806306 0" type="capsule" material="heart/vessel"/>
+      <geom name="coronary_fat" class="heart/visual" size="0.006 0.04" pos="-0.028 0 -0.03" quat="0.707107 0.707107 0 0" type="capsule" material="heart/fat"/>
+      <geom name="ventricles_collision" class="heart/collision" size="0.058 0.045 0.04" pos="0 0 -0.046" quat="0.992198 0 0.124675 0" type="ellipsoid"/>
+      <geom name="stand_post" class="heart/visual" size="0.012 0.0575" pos="0 0 -0.1375" type="cylinder" material="heart/stand"/>
+      <geom name="stand_foot" class="heart/visual" size="0.05 0.0025" pos="0 0 -0.1975" type="cylinder" material="heart/stand"/>
       <body name="tissue" pos="0 0 -0.004">
         <inertial pos="0 0 0" mass="0.014" diaginertia="1.9e-06 1.9e-06 3.7e-06"/>
-        <geom name="tissue_pad" class="heart/visual" size="0.02 0.02 0.004" type="box" mass="0" material="heart/tissue"/>
-        <geom name="tissue_collision" class="heart/collision" size="0.02 0.02 0.004" type="box" contype="2" conaffinity="3" mass="0"/>
+        <geom name="tissue_pad" class="heart/visual" size="0.02 0.02 0.004" type="box" material="heart/tissue"/>
+        <geom name="tissue_collision" class="heart/collision" size="0.02 0.02 0.004" type="box" contype="2" conaffinity="3"/>
         <site name="stitch" size="0.002" pos="0 0 0.004"/>
       </body>
     </body>
@@ -582,11 +582,11 @@
                           <frame pos="0.012 0 0" quat="0.707107 0 0.707107 0">
                             <body name="arm3/endoscope" childclass="arm3/endoscope">
                               <inertial pos="0 0 0.09" mass="0.43" diaginertia="0.00485 0.00485 8.6e-05"/>
-                              <geom name="arm3/camera_head" class="arm3/endoscope/visual" size="0.022 0.045" pos="0 0 0.045" mass="0" material="arm3/endoscope/housing"/>
-                              <geom name="arm3/coupler" class="arm3/endoscope/visual" size="0.012 0.01" pos="0 0 0.1" mass="0" material="arm3/endoscope/steel"/>
-                              <geom name="arm3/shaft" class="arm3/endoscope/visual" size="0.005 0.175" pos="0 0 0.285" mass="0" material="arm3/endoscope/steel"/>
-                              <geom name="arm3/lens" class="arm3/endoscope/visual" size="0.0045 0.0005" pos="0 0 0.46" mass="0" material="arm3/endoscope/lens"/>
-                              <geom name="arm3/tip_collision" class="arm3/endoscope/collision" size="0.005 0.0125" pos="0 0 0.4425" quat="0 1 0 0" mass="0"/>
+                              <geom name="arm3/camera_head" class="arm3/endoscope/visual" size="0.022 0.045" pos="0 0 0.045" material="arm3/endoscope/housing"/>
+                              <geom name="arm3/coupler" class="arm3/endoscope/visual" size="0.012 0.01" pos="0 0 0.1" material="arm3/endoscope/steel"/>
+                              <geom name="arm3/shaft" class="arm3/endoscope/visual" size="0.005 0.175" pos="0 0 0.285" material="arm3/endoscope/steel"/>
+                              <geom name="arm3/lens" class="arm3/endoscope/visual" size="0.0045 0.0005" pos="0 0 0.46" material="arm3/endoscope/lens"/>
+                              <geom name="arm3/tip_collision" class="arm3/endoscope/collision" size="0.005 0.0125" pos="0 0 0.4425" quat="0 1 0 0"/>
                               <site name="arm3/shaft_top" size="0.003" pos="0 0 0.11"/>
                               <site name="arm3/tool_tip" size="0.003" pos="0 0 0.4605"/>
                               <camera name="arm3/endoscope_left" quat="0 1 0 0" pos="-0.0025 0 0.461"/>
@@ -606,184 +606,184 @@
     </body>
     <body name="ribcage" childclass="ribcage" pos="0 0 0.8">
       <inertial pos="0 0 0.2" mass="2" diaginertia="0.05 0.04 0.03"/>
-      <geom name="rail_left" class="ribcage/visual" size="0.17 0.012 0.012" pos="0 0.16495 0.0798342" type="box" mass="0"/>
-      <geom name="rail_right" class="ribcage/visual" size="0.17 0.012 0.012" pos="0 -0.16495 0.0798342" type="box" mass="0"/>
-      <geom name="stand_left" class="ribcage/visual" size="0.17 0.012 0.0399171" pos="0 0.16495 0.0399171" type="box" mass="0"/>
-      <geom name="stand_right" class="ribcage/visual" size="0.17 0.012 0.0399171" pos="0 -0.16495 0.0399171" type="box" mass="0"/>
-      <geom name="sternum" class="ribcage/visual" size="0.11 0.016 0.006" pos="0.06 0 0.332" type="box" mass="0"/>
-      <geom name="sternum_collision" class="ribcage/collision" size="0.11 0.016 0.006" pos="0.06 0 0.332" type="box" mass="0"/>
-      <geom name="rib_0_0" class="ribcage/visual" size="0.006 0.0347513" pos="-0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_0_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_0_1" class="ribcage/visual" size="0.006 0.0321933" pos="-0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_0_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_0_2" class="ribcage/visual" size="0.006 0.0287599" pos="-0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_0_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_0_3" class="ribcage/visual" size="0.006 0.024899" pos="-0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_0_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_0_4" class="ribcage/visual" size="0.006 0.0213277" pos="-0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_0_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_0_5" class="ribcage/visual" size="0.006 0.0190663" pos="-0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_0_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_0_6" class="ribcage/visual" size="0.006 0.0190663" pos="-0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_0_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_0_7" class="ribcage/visual" size="0.006 0.0213277" pos="-0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_0_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_0_8" class="ribcage/visual" size="0.006 0.024899" pos="-0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_0_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_0_9" class="ribcage/visual" size="0.006 0.0287599" pos="-0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_0_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_0_10" class="ribcage/visual" size="0.006 0.0321933" pos="-0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_0_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_0_11" class="ribcage/visual" size="0.006 0.0347513" pos="-0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_0_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_1_0" class="ribcage/visual" size="0.006 0.0347513" pos="-0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_1_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_1_1" class="ribcage/visual" size="0.006 0.0321933" pos="-0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_1_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_1_2" class="ribcage/visual" size="0.006 0.0287599" pos="-0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_1_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_1_3" class="ribcage/visual" size="0.006 0.024899" pos="-0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_1_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_1_4" class="ribcage/visual" size="0.006 0.0213277" pos="-0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_1_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_1_5" class="ribcage/visual" size="0.006 0.0190663" pos="-0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_1_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_1_6" class="ribcage/visual" size="0.006 0.0190663" pos="-0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_1_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_1_7" class="ribcage/visual" size="0.006 0.0213277" pos="-0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_1_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_1_8" class="ribcage/visual" size="0.006 0.024899" pos="-0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_1_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_1_9" class="ribcage/visual" size="0.006 0.0287599" pos="-0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_1_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_1_10" class="ribcage/visual" size="0.006 0.0321933" pos="-0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_1_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_1_11" class="ribcage/visual" size="0.006 0.0347513" pos="-0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_1_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_2_0" class="ribcage/visual" size="0.006 0.0347513" pos="-0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_2_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_2_1" class="ribcage/visual" size="0.006 0.0321933" pos="-0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_2_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_2_2" class="ribcage/visual" size="0.006 0.0287599" pos="-0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_2_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_2_3" class="ribcage/visual" size="0.006 0.024899" pos="-0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_2_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_2_4" class="ribcage/visual" size="0.006 0.0213277" pos="-0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_2_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_2_5" class="ribcage/visual" size="0.006 0.0190663" pos="-0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_2_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_2_6" class="ribcage/visual" size="0.006 0.0190663" pos="-0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_2_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_2_7" class="ribcage/visual" size="0.006 0.0213277" pos="-0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_2_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_2_8" class="ribcage/visual" size="0.006 0.024899" pos="-0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_2_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_2_9" class="ribcage/visual" size="0.006 0.0287599" pos="-0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_2_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_2_10" class="ribcage/visual" size="0.006 0.0321933" pos="-0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_2_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_2_11" class="ribcage/visual" size="0.006 0.0347513" pos="-0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_2_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_3_0" class="ribcage/visual" size="0.006 0.0347513" pos="0 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_3_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_3_1" class="ribcage/visual" size="0.006 0.0321933" pos="0 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_3_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_3_2" class="ribcage/visual" size="0.006 0.0287599" pos="0 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_3_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_3_3" class="ribcage/visual" size="0.006 0.024899" pos="0 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_3_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_3_4" class="ribcage/visual" size="0.006 0.0213277" pos="0 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_3_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_3_5" class="ribcage/visual" size="0.006 0.0190663" pos="0 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_3_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_3_6" class="ribcage/visual" size="0.006 0.0190663" pos="0 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_3_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_3_7" class="ribcage/visual" size="0.006 0.0213277" pos="0 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_3_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_3_8" class="ribcage/visual" size="0.006 0.024899" pos="0 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_3_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_3_9" class="ribcage/visual" size="0.006 0.0287599" pos="0 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_3_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_3_10" class="ribcage/visual" size="0.006 0.0321933" pos="0 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_3_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_3_11" class="ribcage/visual" size="0.006 0.0347513" pos="0 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_3_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_4_0" class="ribcage/visual" size="0.006 0.0347513" pos="0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_4_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_4_1" class="ribcage/visual" size="0.006 0.0321933" pos="0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_4_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_4_2" class="ribcage/visual" size="0.006 0.0287599" pos="0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_4_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_4_3" class="ribcage/visual" size="0.006 0.024899" pos="0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_4_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_4_4" class="ribcage/visual" size="0.006 0.0213277" pos="0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_4_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_4_5" class="ribcage/visual" size="0.006 0.0190663" pos="0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_4_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_4_6" class="ribcage/visual" size="0.006 0.0190663" pos="0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_4_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_4_7" class="ribcage/visual" size="0.006 0.0213277" pos="0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_4_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_4_8" class="ribcage/visual" size="0.006 0.024899" pos="0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_4_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_4_9" class="ribcage/visual" size="0.006 0.0287599" pos="0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_4_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_4_10" class="ribcage/visual" size="0.006 0.0321933" pos="0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_4_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_4_11" class="ribcage/visual" size="0.006 0.0347513" pos="0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_4_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_5_0" class="ribcage/visual" size="0.006 0.0347513" pos="0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_5_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_5_1" class="ribcage/visual" size="0.006 0.0321933" pos="0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_5_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_5_2" class="ribcage/visual" size="0.006 0.0287599" pos="0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_5_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_5_3" class="ribcage/visual" size="0.006 0.024899" pos="0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_5_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_5_4" class="ribcage/visual" size="0.006 0.0213277" pos="0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_5_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_5_5" class="ribcage/visual" size="0.006 0.0190663" pos="0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_5_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_5_6" class="ribcage/visual" size="0.006 0.0190663" pos="0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_5_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_5_7" class="ribcage/visual" size="0.006 0.0213277" pos="0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_5_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_5_8" class="ribcage/visual" size="0.006 0.024899" pos="0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_5_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_5_9" class="ribcage/visual" size="0.006 0.0287599" pos="0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_5_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_5_10" class="ribcage/visual" size="0.006 0.0321933" pos="0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_5_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_5_11" class="ribcage/visual" size="0.006 0.0347513" pos="0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_5_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_6_0" class="ribcage/visual" size="0.006 0.0347513" pos="0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_6_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0" mass="0"/>
-      <geom name="rib_6_1" class="ribcage/visual" size="0.006 0.0321933" pos="0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_6_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0" mass="0"/>
-      <geom name="rib_6_2" class="ribcage/visual" size="0.006 0.0287599" pos="0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_6_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0" mass="0"/>
-      <geom name="rib_6_3" class="ribcage/visual" size="0.006 0.024899" pos="0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_6_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0" mass="0"/>
-      <geom name="rib_6_4" class="ribcage/visual" size="0.006 0.0213277" pos="0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_6_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0" mass="0"/>
-      <geom name="rib_6_5" class="ribcage/visual" size="0.006 0.0190663" pos="0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_6_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0" mass="0"/>
-      <geom name="rib_6_6" class="ribcage/visual" size="0.006 0.0190663" pos="0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_6_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0" mass="0"/>
-      <geom name="rib_6_7" class="ribcage/visual" size="0.006 0.0213277" pos="0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_6_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0" mass="0"/>
-      <geom name="rib_6_8" class="ribcage/visual" size="0.006 0.024899" pos="0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_6_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0" mass="0"/>
-      <geom name="rib_6_9" class="ribcage/visual" size="0.006 0.0287599" pos="0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_6_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0" mass="0"/>
-      <geom name="rib_6_10" class="ribcage/visual" size="0.006 0.0321933" pos="0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_6_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0" mass="0"/>
-      <geom name="rib_6_11" class="ribcage/visual" size="0.006 0.0347513" pos="0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="rib_6_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0" mass="0"/>
-      <geom name="port_0_ring" class="ribcage/port" pos="-0.025 0.0975082 0.27032" quat="0.886758 -0.447752 -0.114799 0" mass="0" mesh="ribcage/port_ring"/>
-      <geom name="port_1_ring" class="ribcage/port" pos="-0.025 -0.0975082 0.27032" quat="0.886758 0.447752 -0.114799 0" mass="0" mesh="ribcage/port_ring"/>
-      <geom name="port_2_ring" class="ribcage/port" pos="0.075 0.0718451 0.29909" quat="0.91932 -0.272213 0.284166 0" mass="0" mesh="ribcage/port_ring"/>
-      <geom name="port_3_ring" class="ribcage/port" pos="-0.075 -0.0236591 0.32678" quat="0.961713 0.0824481 -0.261363 0" mass="0" mesh="ribcage/port_ring"/>
+      <geom name="rail_left" class="ribcage/visual" size="0.17 0.012 0.012" pos="0 0.16495 0.0798342" type="box"/>
+      <geom name="rail_right" class="ribcage/visual" size="0.17 0.012 0.012" pos="0 -0.16495 0.0798342" type="box"/>
+      <geom name="stand_left" class="ribcage/visual" size="0.17 0.012 0.0399171" pos="0 0.16495 0.0399171" type="box"/>
+      <geom name="stand_right" class="ribcage/visual" size="0.17 0.012 0.0399171" pos="0 -0.16495 0.0399171" type="box"/>
+      <geom name="sternum" class="ribcage/visual" size="0.11 0.016 0.006" pos="0.06 0 0.332" type="box"/>
+      <geom name="sternum_collision" class="ribcage/collision" size="0.11 0.016 0.006" pos="0.06 0 0.332" type="box"/>
+      <geom name="rib_0_0" class="ribcage/visual" size="0.006 0.0347513" pos="-0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_0_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_0_1" class="ribcage/visual" size="0.006 0.0321933" pos="-0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_0_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_0_2" class="ribcage/visual" size="0.006 0.0287599" pos="-0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_0_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_0_3" class="ribcage/visual" size="0.006 0.024899" pos="-0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_0_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_0_4" class="ribcage/visual" size="0.006 0.0213277" pos="-0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_0_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_0_5" class="ribcage/visual" size="0.006 0.0190663" pos="-0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_0_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_0_6" class="ribcage/visual" size="0.006 0.0190663" pos="-0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_0_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_0_7" class="ribcage/visual" size="0.006 0.0213277" pos="-0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_0_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_0_8" class="ribcage/visual" size="0.006 0.024899" pos="-0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_0_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_0_9" class="ribcage/visual" size="0.006 0.0287599" pos="-0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_0_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_0_10" class="ribcage/visual" size="0.006 0.0321933" pos="-0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_0_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_0_11" class="ribcage/visual" size="0.006 0.0347513" pos="-0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_0_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_1_0" class="ribcage/visual" size="0.006 0.0347513" pos="-0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_1_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_1_1" class="ribcage/visual" size="0.006 0.0321933" pos="-0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_1_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_1_2" class="ribcage/visual" size="0.006 0.0287599" pos="-0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_1_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_1_3" class="ribcage/visual" size="0.006 0.024899" pos="-0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_1_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_1_4" class="ribcage/visual" size="0.006 0.0213277" pos="-0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_1_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_1_5" class="ribcage/visual" size="0.006 0.0190663" pos="-0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_1_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_1_6" class="ribcage/visual" size="0.006 0.0190663" pos="-0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_1_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_1_7" class="ribcage/visual" size="0.006 0.0213277" pos="-0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_1_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_1_8" class="ribcage/visual" size="0.006 0.024899" pos="-0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_1_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_1_9" class="ribcage/visual" size="0.006 0.0287599" pos="-0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_1_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_1_10" class="ribcage/visual" size="0.006 0.0321933" pos="-0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_1_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_1_11" class="ribcage/visual" size="0.006 0.0347513" pos="-0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_1_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_2_0" class="ribcage/visual" size="0.006 0.0347513" pos="-0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_2_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_2_1" class="ribcage/visual" size="0.006 0.0321933" pos="-0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_2_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_2_2" class="ribcage/visual" size="0.006 0.0287599" pos="-0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_2_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_2_3" class="ribcage/visual" size="0.006 0.024899" pos="-0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_2_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_2_4" class="ribcage/visual" size="0.006 0.0213277" pos="-0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_2_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_2_5" class="ribcage/visual" size="0.006 0.0190663" pos="-0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_2_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_2_6" class="ribcage/visual" size="0.006 0.0190663" pos="-0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_2_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="-0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_2_7" class="ribcage/visual" size="0.006 0.0213277" pos="-0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_2_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="-0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_2_8" class="ribcage/visual" size="0.006 0.024899" pos="-0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_2_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="-0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_2_9" class="ribcage/visual" size="0.006 0.0287599" pos="-0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_2_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="-0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_2_10" class="ribcage/visual" size="0.006 0.0321933" pos="-0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_2_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="-0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_2_11" class="ribcage/visual" size="0.006 0.0347513" pos="-0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_2_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="-0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_3_0" class="ribcage/visual" size="0.006 0.0347513" pos="0 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_3_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_3_1" class="ribcage/visual" size="0.006 0.0321933" pos="0 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_3_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_3_2" class="ribcage/visual" size="0.006 0.0287599" pos="0 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_3_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_3_3" class="ribcage/visual" size="0.006 0.024899" pos="0 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_3_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_3_4" class="ribcage/visual" size="0.006 0.0213277" pos="0 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_3_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_3_5" class="ribcage/visual" size="0.006 0.0190663" pos="0 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_3_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_3_6" class="ribcage/visual" size="0.006 0.0190663" pos="0 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_3_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_3_7" class="ribcage/visual" size="0.006 0.0213277" pos="0 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_3_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_3_8" class="ribcage/visual" size="0.006 0.024899" pos="0 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_3_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_3_9" class="ribcage/visual" size="0.006 0.0287599" pos="0 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_3_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_3_10" class="ribcage/visual" size="0.006 0.0321933" pos="0 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_3_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_3_11" class="ribcage/visual" size="0.006 0.0347513" pos="0 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_3_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_4_0" class="ribcage/visual" size="0.006 0.0347513" pos="0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_4_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.05 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_4_1" class="ribcage/visual" size="0.006 0.0321933" pos="0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_4_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.05 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_4_2" class="ribcage/visual" size="0.006 0.0287599" pos="0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_4_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.05 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_4_3" class="ribcage/visual" size="0.006 0.024899" pos="0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_4_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.05 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_4_4" class="ribcage/visual" size="0.006 0.0213277" pos="0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_4_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.05 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_4_5" class="ribcage/visual" size="0.006 0.0190663" pos="0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_4_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.05 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_4_6" class="ribcage/visual" size="0.006 0.0190663" pos="0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_4_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.05 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_4_7" class="ribcage/visual" size="0.006 0.0213277" pos="0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_4_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.05 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_4_8" class="ribcage/visual" size="0.006 0.024899" pos="0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_4_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.05 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_4_9" class="ribcage/visual" size="0.006 0.0287599" pos="0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_4_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.05 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_4_10" class="ribcage/visual" size="0.006 0.0321933" pos="0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_4_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.05 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_4_11" class="ribcage/visual" size="0.006 0.0347513" pos="0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_4_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.05 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_5_0" class="ribcage/visual" size="0.006 0.0347513" pos="0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_5_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.1 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_5_1" class="ribcage/visual" size="0.006 0.0321933" pos="0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_5_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.1 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_5_2" class="ribcage/visual" size="0.006 0.0287599" pos="0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_5_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.1 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_5_3" class="ribcage/visual" size="0.006 0.024899" pos="0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_5_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.1 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_5_4" class="ribcage/visual" size="0.006 0.0213277" pos="0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_5_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.1 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_5_5" class="ribcage/visual" size="0.006 0.0190663" pos="0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_5_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.1 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_5_6" class="ribcage/visual" size="0.006 0.0190663" pos="0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_5_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.1 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_5_7" class="ribcage/visual" size="0.006 0.0213277" pos="0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_5_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.1 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_5_8" class="ribcage/visual" size="0.006 0.024899" pos="0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_5_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.1 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_5_9" class="ribcage/visual" size="0.006 0.0287599" pos="0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_5_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.1 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_5_10" class="ribcage/visual" size="0.006 0.0321933" pos="0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_5_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.1 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_5_11" class="ribcage/visual" size="0.006 0.0347513" pos="0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_5_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.1 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_6_0" class="ribcage/visual" size="0.006 0.0347513" pos="0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_6_0_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.15 -0.158434 0.113969" quat="0.0941705 0.995556 0 0"/>
+      <geom name="rib_6_1" class="ribcage/visual" size="0.006 0.0321933" pos="0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_6_1_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.15 -0.141704 0.178634" quat="0.160725 0.986999 0 0"/>
+      <geom name="rib_6_2" class="ribcage/visual" size="0.006 0.0287599" pos="0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_6_2_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.15 -0.118076 0.234604" quat="0.240243 0.970713 0 0"/>
+      <geom name="rib_6_3" class="ribcage/visual" size="0.006 0.024899" pos="0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_6_3_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.15 -0.0887011 0.279154" quat="0.34094 0.940085 0 0"/>
+      <geom name="rib_6_4" class="ribcage/visual" size="0.006 0.0213277" pos="0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_6_4_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.15 -0.0550088 0.310117" quat="0.471324 0.88196 0 0"/>
+      <geom name="rib_6_5" class="ribcage/visual" size="0.006 0.0190663" pos="0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_6_5_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.15 -0.0186387 0.325985" quat="0.628249 0.778012 0 0"/>
+      <geom name="rib_6_6" class="ribcage/visual" size="0.006 0.0190663" pos="0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_6_6_collision" class="ribcage/collision" size="0.006 0.0190663" pos="0.15 0.0186387 0.325985" quat="0.778012 0.628249 0 0"/>
+      <geom name="rib_6_7" class="ribcage/visual" size="0.006 0.0213277" pos="0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_6_7_collision" class="ribcage/collision" size="0.006 0.0213277" pos="0.15 0.0550088 0.310117" quat="0.88196 0.471324 0 0"/>
+      <geom name="rib_6_8" class="ribcage/visual" size="0.006 0.024899" pos="0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_6_8_collision" class="ribcage/collision" size="0.006 0.024899" pos="0.15 0.0887011 0.279154" quat="0.940085 0.34094 0 0"/>
+      <geom name="rib_6_9" class="ribcage/visual" size="0.006 0.0287599" pos="0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_6_9_collision" class="ribcage/collision" size="0.006 0.0287599" pos="0.15 0.118076 0.234604" quat="0.970713 0.240243 0 0"/>
+      <geom name="rib_6_10" class="ribcage/visual" size="0.006 0.0321933" pos="0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_6_10_collision" class="ribcage/collision" size="0.006 0.0321933" pos="0.15 0.141704 0.178634" quat="0.986999 0.160725 0 0"/>
+      <geom name="rib_6_11" class="ribcage/visual" size="0.006 0.0347513" pos="0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="rib_6_11_collision" class="ribcage/collision" size="0.006 0.0347513" pos="0.15 0.158434 0.113969" quat="0.995556 0.0941705 0 0"/>
+      <geom name="port_0_ring" class="ribcage/port" pos="-0.025 0.0975082 0.27032" quat="0.886758 -0.447752 -0.114799 0" mesh="ribcage/port_ring"/>
+      <geom name="port_1_ring" class="ribcage/port" pos="-0.025 -0.0975082 0.27032" quat="0.886758 0.447752 -0.114799 0" mesh="ribcage/port_ring"/>
+      <geom name="port_2_ring" class="ribcage/port" pos="0.075 0.0718451 0.29909" quat="0.91932 -0.272213 0.284166 0" mesh="ribcage/port_ring"/>
+      <geom name="port_3_ring" class="ribcage/port" pos="-0.075 -0.0236591 0.32678" quat="0.961713 0.0824481 -0.261363 0" mesh="ribcage/port_ring"/>
       <site name="port_0" pos="-0.025 0.0975082 0.27032" quat="0.886758 -0.447752 -0.114799 0"/>
       <site name="port_1" pos="-0.025 -0.0975082 0.27032" quat="0.886758 0.447752 -0.114799 0"/>
       <site name="port_2" pos="0.075 0.0718451 0.29909" quat="0.91932 -0.272213 0.284166 0"/>

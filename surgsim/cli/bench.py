@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from surgsim.errors import SurgsimError
+from surgsim.provenance import software_versions
 
 COMMAND = "bench"
 HELP = "run benchmarks (speed, memory) and print their figures"
@@ -34,6 +35,7 @@ def run(args: argparse.Namespace) -> int:
         raise SurgsimError(f"--out: {args.out} exists; pass --force to overwrite it")
     report: dict[str, object] = {
         "machine": {"python": platform.python_version(), "processor": platform.machine()},
+        "versions": software_versions(),
         "baseline_matmul_s": bench.baseline_matmul_s(),
     }
     for module in modules:

@@ -21,6 +21,8 @@ import json
 import sys
 from pathlib import Path
 
+from surgsim.provenance import software_versions
+
 COMMAND = "demo"
 HELP = "the main job: record the scripted knot, learn it, roll it out in a new scene, film it"
 
@@ -42,7 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--demo-seeds",
         default=None,
-        help="seeds of the scripted demonstrations, comma-separated (8,12: seeds that tie)",
+        help="seeds of the scripted demonstrations, comma-separated (12,13: seeds that tie)",
     )
     parser.add_argument(
         "--scene-seed",
@@ -142,6 +144,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"   flow field written to {flow_path}", file=log)
     report["demonstration_files"] = [str(p) for p in demo_paths]
     report["seed"] = args.seed
+    report["versions"] = software_versions()
     report_path.parent.mkdir(parents=True, exist_ok=True)
     report_path.write_text(json.dumps(report, indent=1) + "\n")
     print(f"5. report written to {report_path}", file=log)

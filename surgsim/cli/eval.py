@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from surgsim.provenance import software_versions
+
 COMMAND = "eval"
 HELP = "evaluate a skill over randomised scenes (success rate, knots, slip, forces, failures)"
 
@@ -143,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
         progress=False if args.no_progress else None,
         replay=args.replay,
     )
-    summary = report.as_dict()
+    summary = {**report.as_dict(), "versions": software_versions()}
     if args.out is not None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(summary, indent=1) + "\n")

@@ -16,6 +16,8 @@ import json
 import sys
 from pathlib import Path
 
+from surgsim.provenance import software_versions
+
 COMMAND = "record"
 HELP = "tie the scripted knot on the robots in seeded scenes and save the demonstrations"
 
@@ -161,7 +163,7 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
 
 def _finish(args: argparse.Namespace, out: Path, episodes: list[dict], log: object) -> int:
     """Write ``record.json``, say how many tied and held, print the summary with ``--json``."""
-    summary = _summary(episodes)
+    summary = {**_summary(episodes), "versions": software_versions()}
     (out / "record.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(
         f"{summary['successes']}/{summary['episodes']} episodes tied the target knot and held; "
