@@ -8,6 +8,7 @@ gripper's mocap body is set to the target tool pose and its jaw actuator to the 
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -17,10 +18,17 @@ import numpy as np
 from tqdm import tqdm
 
 from surgsim.control.so3 import quat_to_mat
-from surgsim.demonstration import Demonstration
+from surgsim.demonstration import ArmTrack, Demonstration
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import SIDES, LightConfig, LightScene
-from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
+from surgsim.tasks.scripted import (
+    KnotParams,
+    Phase,
+    ScriptedKnot,
+    min_jerk,
+    scripted_knot,
+    target_name,
+)
 
 __all__ = [
     "Crossings",
@@ -233,8 +241,6 @@ def _plan_inputs(
 
 
 def _scene_params(scene: LightScene, params: KnotParams | None) -> KnotParams:
-    import dataclasses
-
     cfg = scene.config
     base = params or KnotParams()
     return dataclasses.replace(base, stitch_pos=cfg.stitch_pos, stitch_quat=cfg.stitch_quat)
@@ -307,63 +313,211 @@ def long_end_offset(scene: LightScene, params: KnotParams, k: int) -> np.ndarray
     return rot.T @ (best - centre)
 
 
+#: Plan time into a throw's pull at which the re-winding expert reads the knot between the
+#: jaws (s). On the 20 seeds of ``python -m surgsim.tasks.mocap`` (MuJoCo 4.0.1 and 4.1.0) every
+#: second throw that ties reads square between the jaws by then and none that fails does.
+CHECK_INTO_PULL = 1.25
+#: How far each re-wind moves the wind circle from where the last wind went (m), in a seeded
+#: random direction.
+REWIND_SHIFT = 0.0005
+
+
+def between_jaws(scene: LightScene) -> np.ndarray:
+    """The thread from the vertex the right jaws hold to the one the left jaws hold (from the
+    tail's end, resp. to the long end's, where they hold none): (n, 3) m. Closed far outside,
+    it is what the hands' strands have tied, without the free long end beyond the left jaws."""
+    pts = scene.thread_points()
+    right = held_thread_vertex(scene, "right")
+    left = held_thread_vertex(scene, "left")
+    return pts[(0 if right is None else right) : (len(pts) if left is None else left + 1)]
+
+
+def _checked_name(params: KnotParams, k: int) -> str | None:
+    """The knot the thread between the jaws reads once throw ``k`` is drawn tight, where that
+    reading has been checked against outcomes (a first half throw, a square knot's second);
+    ``None`` for the others, which are not re-wound."""
+    done = params.throws[: k + 1]
+    if done in (("half",), ("half", "half")):
+        return target_name(dataclasses.replace(params, throws=done))
+    return None
+
+
+def _reads(scene: LightScene, name: str) -> bool:
+    """Whether the thread between the jaws reads as the knot ``name``."""
+    from surgsim.scoring import score_knot
+
+    try:
+        return score_knot(between_jaws(scene)).name == name
+    except SurgsimError:  # no projection reads it: not the knot wanted
+        return False
+
+
+def _sample_index(plan: Demonstration, t: float) -> int:
+    """Index of the first sample of ``plan`` at or after time ``t``."""
+    return int(np.searchsorted(plan.arms["left"].t, t - 1e-9))
+
+
+#: Time over which a spliced-in plan's tool tips ease from the old plan's onto their own (s).
+_BLEND_S = 0.3
+
+
+def _spliced(
+    run: Demonstration,
+    phases: list[Phase],
+    keep: np.ndarray,
+    fresh: ScriptedKnot,
+    k: int,
+    unwind: bool,
+    at: int,
+) -> tuple[Demonstration, list[Phase], float]:
+    """The samples ``keep`` of ``run`` in that order, then ``fresh`` from its wind of throw
+    ``k`` on, resampled on one clock from t = 0; with phases to match.
+
+    ``keep`` starts with ``run``'s first samples; with ``unwind`` it then runs back (the wind
+    and pull so far, backwards) and a phase ``throw{k}/unwind`` marks that stretch. ``fresh``
+    takes over from ``run``'s sample ``at`` (its wind's start): where their tool tips differ
+    there (another seed's tremor), the difference is eased out over :data:`_BLEND_S`, so the
+    splice is continuous. Both sample at ``run.rate_hz``. Returns the plan, its phases and the
+    offset of ``fresh``'s times in it (s).
+    """
+    rate = run.rate_hz
+    fresh_wind = next(p.start for p in fresh.phases if p.name == f"throw{k}/wind")
+    first = _sample_index(fresh.plan, fresh_wind)
+    tracks = {}
+    for side in SIDES:
+        a, b = run.arms[side], fresh.plan.arms[side]
+        later = b.position[first:].copy()
+        n = min(len(later), round(_BLEND_S * rate))
+        ease = 1.0 - min_jerk(np.linspace(0.0, 1.0, n))
+        later[:n] += ease[:, None] * (a.position[at] - b.position[first])
+        tracks[side] = ArmTrack(
+            np.arange(len(keep) + len(later)) / rate,
+            np.concatenate([a.position[keep], later]),
+            np.concatenate([a.orientation[keep], b.orientation[first:]]),
+            np.concatenate([a.gripper[keep], b.gripper[first:]]),
+        )
+    offset = (len(keep) - first) / rate
+    # Where run's phases stop: the turn of an unwind, or the re-made wind's start.
+    turn = int(np.argmax(np.diff(keep) != 1)) if unwind else len(keep)
+    t_turn = min(turn / rate, fresh_wind + offset)
+    out = [Phase(p.name, p.start, min(p.end, t_turn)) for p in phases if p.start < t_turn - 1e-9]
+    if unwind:
+        out.append(Phase(f"throw{k}/unwind", t_turn, (len(keep) - 1) / rate))
+    out += [Phase(p.name, p.start + offset, p.end + offset) for p in fresh.phases
+            if p.start >= fresh_wind - 1e-9]  # fmt: skip
+    return Demonstration(tracks, rate), out, offset
+
+
 def tie_scripted(
     scene: LightScene,
     params: KnotParams | None = None,
     *,
     closed_loop: bool = False,
+    rewinds: int = 0,
+    reseed: bool = False,
     progress: bool | None = None,
     on_step: Callable[[int], None] | None = None,
 ) -> tuple[ScriptedKnot, ExecutionResult]:
     """Run the scripted knot in ``scene`` from its start state (call right after ``reset``).
 
     Open loop (the default) this is :func:`light_knot_plan` run by :func:`execute_plan`.
+
     Closed loop, the expert looks at the thread as each throw's wind begins and moves the wind
     circle onto the long end (:func:`long_end_offset`, at most :data:`MAX_WRAP_SHIFT`; never
     lower, towards the pad, which the held tail cannot enter), as a surgeon aims the wrap at
     the strand they see. The plan is re-made with the shifts seen so far
     (:func:`surgsim.tasks.scripted.scripted_knot`'s ``wrap_shift``); its moves before the
-    shifted wind are the ones already run, so the returned plan is what the grippers were
-    commanded from start to end: a demonstration.
+    shifted wind are the ones already run.
 
-    Closing the loop does not tie more knots (20 seeds of ``python -m surgsim.tasks.mocap``:
-    9 square with ``--closed-loop``, 10 without): the long end lies 1-3 mm off the planned
-    circle's centre, well inside the circle, and the second throw's fate is decided by small
-    differences elsewhere (README, "Suture, grasping and the scripted knot").
+    With ``rewinds`` > 0 the expert also looks at each half throw :data:`CHECK_INTO_PULL`
+    into its pull: where the thread between the jaws (:func:`between_jaws`) does not read as
+    the knot it should by then (a half knot after the first throw, square after the second),
+    it runs the wind and the pull so far backwards to the wind's start and winds again, with
+    the circle moved :data:`REWIND_SHIFT` in a direction drawn from the plan's seed and the
+    attempt (never down into the pad), up to ``rewinds`` times per throw, as a surgeon
+    unwinds a throw that did not catch. Surgeon's throws are not checked.
+
+    Neither ties more knots (20 seeds of ``python -m surgsim.tasks.mocap``). Closed loop, 9
+    square, 10 without (MuJoCo 4.0.1): the long end lies 1-3 mm off the planned circle's
+    centre, well inside the circle, and the second throw's fate is decided by small
+    differences elsewhere. Re-winding up to 3 times, 11, as without (MuJoCo 4.1.0): none of
+    the 9 failing seeds was rescued (README, "Suture, grasping and the scripted knot").
 
     Args:
         scene: the light scene in its start state.
         params: knot parameters (their stitch pose is replaced by the scene's).
         closed_loop: aim each wind at the long end seen as it begins.
+        rewinds: most re-winds per throw (0: none).
+        reseed: each re-wind also draws the plan's tremor and timing anew from the wind on
+            (a seed derived from the plan's, the throw and the attempt).
         progress: show a tqdm bar per piece of the plan run.
         on_step: called with the plan's step index after each physics step.
 
     Returns:
-        The plan the grippers followed and what happened running it.
+        The plan the grippers were commanded from start to end (with any unwinds and re-winds
+        in it, in time order: a demonstration) and what happened running it.
+
+    Raises:
+        SurgsimError: for ``rewinds`` < 0.
     """
-    params = _scene_params(scene, params)
+    if rewinds < 0:
+        raise SurgsimError(f"tie_scripted: rewinds {rewinds}, expected >= 0")
+    base = params = _scene_params(scene, params)  # ``params`` changes its seed to reseed
     inputs = _plan_inputs(scene, STRAND_OFFSET, TAIL_OFFSET)
     knot = scripted_knot(params, **inputs)
+    # What has been and will be commanded, in time order; ``offset`` maps the current knot
+    # plan's times to it (they differ by the unwinds and re-winds spliced in).
+    run, phases, offset = knot.plan, list(knot.phases), 0.0
     shifts: dict[int, np.ndarray] = {}
-    parts = []
+    parts: list[ExecutionResult] = []
     since = 0.0
-    for k in range(len(params.throws) if closed_loop else 0):
-        wind = next(p.start for p in knot.phases if p.name == f"throw{k}/wind")
+
+    def upto(t: float) -> bool:
+        nonlocal since
         parts.append(
-            execute_plan(scene, knot.plan, since=since, until=wind, progress=progress,
-                         on_step=on_step)
-        )  # fmt: skip
-        since = wind
-        if parts[-1].unstable:
-            return knot, _joined(parts)
-        seen = long_end_offset(scene, params, k)
-        if seen is None or np.linalg.norm(seen) > MAX_WRAP_SHIFT:
+            execute_plan(scene, run, since=since, until=t, progress=progress, on_step=on_step)
+        )
+        since = t
+        return not parts[-1].unstable
+
+    for k in range(len(params.throws)):
+        wind_t = next(p.start for p in knot.phases if p.name == f"throw{k}/wind")
+        if closed_loop:
+            if not upto(wind_t + offset):
+                return ScriptedKnot(run, tuple(phases), base), _joined(parts)
+            seen = long_end_offset(scene, params, k)
+            if seen is not None and np.linalg.norm(seen) <= MAX_WRAP_SHIFT:
+                seen[2] = max(seen[2], 0.0)
+                shifts[k] = seen
+                knot = scripted_knot(params, **inputs, wrap_shift=dict(shifts))
+                at = _sample_index(run, wind_t + offset)
+                run, phases, offset = _spliced(run, phases, np.arange(at), knot, k, False, at)
+        name = _checked_name(params, k) if rewinds else None
+        if name is None:
             continue
-        seen[2] = max(seen[2], 0.0)
-        shifts[k] = seen
-        knot = scripted_knot(params, **inputs, wrap_shift=dict(shifts))
-    parts.append(execute_plan(scene, knot.plan, since=since, progress=progress, on_step=on_step))
-    return knot, _joined(parts)
+        pull_t = next(p.start for p in knot.phases if p.name == f"throw{k}/pull")
+        rng = np.random.default_rng([params.seed, k])
+        for attempt in range(rewinds + 1):
+            check = _sample_index(run, pull_t + offset + CHECK_INTO_PULL)
+            if not upto(check / run.rate_hz):
+                return ScriptedKnot(run, tuple(phases), base), _joined(parts)
+            if attempt == rewinds or _reads(scene, name):
+                break
+            step = rng.normal(size=3)
+            step[2] = abs(step[2])  # not into the pad
+            shifts[k] = shifts.get(k, np.zeros(3)) + REWIND_SHIFT * step / np.linalg.norm(step)
+            if reseed:
+                # Another draw of the tremor and timing from the wind on.
+                seed = int(np.random.SeedSequence([params.seed, k, attempt]).generate_state(1)[0])
+                params = dataclasses.replace(params, seed=seed)
+            knot = scripted_knot(params, **inputs, wrap_shift=dict(shifts))
+            wind = _sample_index(run, wind_t + offset)
+            keep = np.concatenate([np.arange(check + 1), np.arange(check - 1, wind, -1)])
+            run, phases, offset = _spliced(run, phases, keep, knot, k, True, wind)
+            wind_t = next(p.start for p in knot.phases if p.name == f"throw{k}/wind")
+            pull_t = next(p.start for p in knot.phases if p.name == f"throw{k}/pull")
+    upto(float(run.arms["left"].t[-1]))
+    return ScriptedKnot(run, tuple(phases), base), _joined(parts)
 
 
 class Crossings(NamedTuple):
@@ -431,6 +585,8 @@ class LightKnotResult:
         held: the pull test's verdict (``None`` when it was not run).
         slip_mm: the knot's slip in the pull test (mm), ``None`` when not run or no knot.
         stitch_pos, stitch_quat: the episode's tissue pose.
+        rewinds: per throw, how often the expert unwound and wound it again
+            (:func:`tie_scripted`'s ``rewinds``).
     """
 
     demonstration: Demonstration
@@ -442,6 +598,7 @@ class LightKnotResult:
     slip_mm: float | None
     stitch_pos: tuple[float, float, float]
     stitch_quat: tuple[float, float, float, float]
+    rewinds: tuple[int, ...] = ()
 
     @property
     def success(self) -> bool:
@@ -458,6 +615,7 @@ class LightKnotResult:
             "held": self.held,
             "success": self.success,
             "slip_mm": self.slip_mm,
+            "rewinds": list(self.rewinds),
             "unstable": ex.unstable,
             "max_stretch": ex.max_stretch,
             "sim_seconds": float(self.demonstration.arms["left"].t[-1]),
@@ -473,6 +631,8 @@ def tie_light_knot(
     vary: bool = True,
     pull_test: bool = True,
     closed_loop: bool = False,
+    rewinds: int = 0,
+    reseed: bool = False,
     progress: bool | None = None,
 ) -> LightKnotResult:
     """Tie the scripted knot in the light scene of episode ``seed`` and score it.
@@ -481,15 +641,16 @@ def tie_light_knot(
     false, and so is the plan's variation. After the plan the jaws open, the thread settles
     for 1 s, the knot is read (:func:`surgsim.scoring.score_knot`) and, with ``pull_test``, its
     ends are pulled apart at 1 N (:func:`surgsim.scoring.score_suture`). ``closed_loop``
-    aims each wind at the long end seen as it begins (:func:`tie_scripted`).
+    aims each wind at the long end seen as it begins, and ``rewinds`` > 0 lets the expert
+    unwind and wind again a throw that has not caught (:func:`tie_scripted`).
     """
-    import dataclasses
-
     from surgsim.scoring import SecurityConfig, score_suture
 
     base = dataclasses.replace(params or KnotParams(), seed=seed)
     scene = LightScene(varied_config(seed, vary))
-    knot, result = tie_scripted(scene, base, closed_loop=closed_loop, progress=progress)
+    knot, result = tie_scripted(
+        scene, base, closed_loop=closed_loop, rewinds=rewinds, reseed=reseed, progress=progress
+    )
     m, d = scene.model, scene.data
     if not result.unstable:
         open_jaws(scene)  # no grasp takes the pull
@@ -514,6 +675,9 @@ def tie_light_knot(
         slip_mm=slip,
         stitch_pos=tuple(float(v) for v in cfg.stitch_pos),
         stitch_quat=tuple(float(v) for v in cfg.stitch_quat),
+        rewinds=tuple(
+            sum(p.name == f"throw{k}/unwind" for p in knot.phases) for k in range(len(base.throws))
+        ),
     )
 
 
@@ -521,7 +685,12 @@ def main(argv: list[str] | None = None) -> int:
     """``python -m surgsim.tasks.mocap --throws half,half --seeds 20``: tie the scripted knot
     in the light scene of each seed, print one JSON line per episode and the totals."""
     import argparse
+    import functools
     import json
+    from concurrent.futures import ProcessPoolExecutor
+    from contextlib import nullcontext
+
+    from surgsim.provenance import software_versions
 
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--throws", default="half,half", help="comma-separated throw kinds")
@@ -532,21 +701,40 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--closed-loop", action="store_true", help="aim each wind at the long end seen"
     )
+    parser.add_argument(
+        "--rewinds",
+        type=int,
+        default=0,
+        help="most times the expert unwinds and winds again a throw that has not caught",
+    )
+    parser.add_argument(
+        "--reseed", action="store_true", help="each re-wind draws new tremor and timing"
+    )
+    parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
+    for name in ("rewinds", "workers"):
+        if getattr(args, name) < (0 if name == "rewinds" else 1):
+            parser.error(f"--{name}: expected >= {0 if name == 'rewinds' else 1}")
     throws = tuple(t for t in args.throws.split(",") if t)
     params = KnotParams(throws=throws)  # validates
+    tie = functools.partial(
+        tie_light_knot,
+        params=params,
+        vary=not args.fixed,
+        pull_test=not args.no_pull_test,
+        closed_loop=args.closed_loop,
+        rewinds=args.rewinds,
+        reseed=args.reseed,
+        progress=False,
+    )
+    seeds = range(args.first, args.first + args.seeds)
     results = []
-    for seed in range(args.first, args.first + args.seeds):
-        r = tie_light_knot(
-            seed,
-            params,
-            vary=not args.fixed,
-            pull_test=not args.no_pull_test,
-            closed_loop=args.closed_loop,
-            progress=False,
-        )
-        results.append(r)
-        print(json.dumps({"seed": seed, **r.summary()}), flush=True)
+    # Each episode is its own scene and seed: the same lines in the same order for any workers.
+    with ProcessPoolExecutor(args.workers) if args.workers > 1 else nullcontext() as pool:
+        runs = map(tie, seeds) if pool is None else pool.map(tie, seeds)
+        for seed, r in zip(seeds, runs, strict=True):
+            results.append(r)
+            print(json.dumps({"seed": seed, **r.summary()}), flush=True)
     names: dict[str, int] = {}
     for r in results:
         names[r.knot_type] = names.get(r.knot_type, 0) + 1
@@ -556,6 +744,7 @@ def main(argv: list[str] | None = None) -> int:
         "target_tied": sum(r.knot_name == r.target for r in results),
         "tied_and_held": sum(r.success for r in results),
         "knot_types": names,
+        "versions": software_versions(),
     }
     print(json.dumps(total))
     return 0

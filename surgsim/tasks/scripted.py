@@ -59,6 +59,7 @@ __all__ = [
     "KnotParams",
     "Phase",
     "ScriptedKnot",
+    "min_jerk",
     "quat_from_axes",
     "scripted_knot",
     "target_name",
@@ -237,7 +238,8 @@ def _along(points: np.ndarray, s: np.ndarray) -> np.ndarray:
     return np.stack([np.interp(s, cum, points[:, k]) for k in range(3)], axis=1)
 
 
-def _min_jerk(s: np.ndarray) -> np.ndarray:
+def min_jerk(s: np.ndarray) -> np.ndarray:
+    """The minimum-jerk profile 10 s^3 - 15 s^4 + 6 s^5 of progress ``s`` (n,) in [0, 1]."""
     return 10 * s**3 - 15 * s**4 + 6 * s**5
 
 
@@ -305,7 +307,7 @@ def _sample(
     for name, duration, poses, via in script.moves:
         t1 = t0 + duration
         sel = (t >= t0 - 1e-12) & (t < t1 - 1e-12) if t1 < total else t >= t0 - 1e-12
-        s = _min_jerk(np.clip((t[sel] - t0) / duration, 0.0, 1.0))
+        s = min_jerk(np.clip((t[sel] - t0) / duration, 0.0, 1.0))
         for side in SIDES:
             a, b = prev[side], poses[side]
             if side in via:
@@ -444,7 +446,7 @@ def _throw(script: _Script, k: int, wind: int, wraps: int, shift: np.ndarray | N
     lift = path[0] + 0.006 * axis
     if shift is not None:
         # Eased in over the first quarter turn, so the wind starts where it was presented.
-        ramp = _min_jerk(np.clip(np.linspace(0.0, 4.0 * wraps, len(path)), 0.0, 1.0))
+        ramp = min_jerk(np.clip(np.linspace(0.0, 4.0 * wraps, len(path)), 0.0, 1.0))
         path = path + ramp[:, None] * np.asarray(shift, dtype=float)
     hold = mirror @ (_LONG_HOLD if k == 0 else _LONG_HOLD_AGAIN)
     if k > 0:
