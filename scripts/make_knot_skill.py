@@ -316,7 +316,14 @@ def _write_readme(
         lines += [f"- {name}: {_verdict(r)}" for name, r in checks.items()]
         lines.append("")
     if evals:
-        lines += ["Evaluated with `surgsim eval --backend light` (commands above):", ""]
+        from surgsim.provenance import software_versions
+
+        v = software_versions()
+        lines += [
+            f"Evaluated with `surgsim eval --backend light` (commands above; MuJoCo {v['mujoco']},"
+            f" surgsim {v['surgsim']}):",
+            "",
+        ]
         lines += [f"- {name}: {_rate(r)}" for name, r in evals.items()]
         lines.append("")
     lines += [
