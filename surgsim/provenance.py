@@ -10,6 +10,8 @@ from __future__ import annotations
 import platform
 from importlib import metadata
 
+from surgsim import __version__
+
 __all__ = ["software_versions"]
 
 #: Distributions whose versions a report records, besides surgsim itself.
@@ -19,8 +21,6 @@ _LIBRARIES = ("mujoco", "numpy", "scipy", "numba", "topoly")
 def software_versions() -> dict[str, str]:
     """Versions of Python, surgsim and the numerical libraries, e.g. ``{"python": "3.12.3",
     "surgsim": "0.1.0", "mujoco": "4.1.0", ...}``; a library not installed reads ``"absent"``."""
-    from surgsim import __version__
-
     out = {"python": platform.python_version(), "surgsim": __version__}
     for name in _LIBRARIES:
         try:

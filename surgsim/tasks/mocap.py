@@ -712,9 +712,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
-    for name in ("rewinds", "workers"):
-        if getattr(args, name) < (0 if name == "rewinds" else 1):
-            parser.error(f"--{name}: expected >= {0 if name == 'rewinds' else 1}")
+    for name, least in (("rewinds", 0), ("workers", 1)):
+        if getattr(args, name) < least:
+            parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     throws = tuple(t for t in args.throws.split(",") if t)
     params = KnotParams(throws=throws)  # validates
     tie = functools.partial(
