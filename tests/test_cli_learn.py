@@ -43,6 +43,7 @@ def test_learn_json_skill_and_plot(
     )
     assert code == 0
     report = json.loads(capsys.readouterr().out)
+    assert report["versions"]["numpy"]  # what the figures were made with
     assert {p["demo"] for p in report["primitives"]} == {0, 1}
     for p in report["primitives"]:
         assert set(p) >= {"demo", "arm", "start_time", "end_time", "group"}

@@ -27,8 +27,7 @@ def test_a_splice_runs_back_to_the_wind_and_continues_with_the_remade_plan() -> 
     phase = {p.name: p for p in knot.phases}
     wind = mocap._sample_index(plan, phase["throw1/wind"].start)
     check = mocap._sample_index(plan, phase["throw1/pull"].start + 1.25)
-    keep = np.concatenate([np.arange(check + 1), np.arange(check - 1, wind, -1)])
-    run, phases, offset = mocap._spliced(plan, list(knot.phases), keep, shifted, 1, True, wind)
+    run, phases, offset = mocap._spliced(plan, list(knot.phases), shifted, 1, wind, check)
 
     right, old = run.arms["right"], plan.arms["right"]
     np.testing.assert_allclose(np.diff(right.t), 1.0 / rate)  # one clock from 0
@@ -114,11 +113,11 @@ def test_a_plan_of_another_seed_is_eased_in_where_it_takes_over() -> None:
     plan = knot.plan
     wind = mocap._sample_index(plan, next(p.start for p in knot.phases if p.name == "throw1/wind"))
     check = wind + 200
-    keep = np.concatenate([np.arange(check + 1), np.arange(check - 1, wind, -1)])
-    run, _, _ = mocap._spliced(plan, list(knot.phases), keep, other, 1, True, wind)
+    run, _, _ = mocap._spliced(plan, list(knot.phases), other, 1, wind, check)
+    back = check + (check - wind)  # the sample where the other plan takes over
     for side in ("left", "right"):
         a, old = run.arms[side].position, plan.arms[side].position
-        np.testing.assert_allclose(a[len(keep)], old[wind], atol=1e-9)
+        np.testing.assert_allclose(a[back], old[wind], atol=1e-9)
         # The other seed's tremor differs by about a millimetre; eased in, no sample jumps.
         assert np.max(np.linalg.norm(np.diff(a, axis=0), axis=1)) < 1.5 * np.max(
             np.linalg.norm(np.diff(old, axis=0), axis=1)

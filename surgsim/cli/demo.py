@@ -144,7 +144,6 @@ def run(args: argparse.Namespace) -> int:
     print(f"   flow field written to {flow_path}", file=log)
     report["demonstration_files"] = [str(p) for p in demo_paths]
     report["seed"] = args.seed
-    report["versions"] = software_versions()
     report_path.parent.mkdir(parents=True, exist_ok=True)
     report_path.write_text(json.dumps(report, indent=1) + "\n")
     print(f"5. report written to {report_path}", file=log)
@@ -184,7 +183,12 @@ def _run_scripted(args: argparse.Namespace) -> int:
     print(f"tying the scripted knot on the robots (seed {args.seed}) ...", file=log)
     with render.StereoOverviewVideo(model, video, fps=VIDEO_FPS) as film:
         result = tie_knot(config, on_frame=lambda _model, data: film.add(data), progress=None)
-    report = {"video": str(video), "seed": args.seed, **result.summary()}
+    report = {
+        "video": str(video),
+        "seed": args.seed,
+        **result.summary(),
+        "versions": software_versions(),
+    }
     print(
         f"knot: {report['knot_name']} ({report['knot_type']}), held the pull test: "
         f"{report['held']}, slip: {report['slip_mm']} mm",

@@ -8,6 +8,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from surgsim.provenance import software_versions
+
 COMMAND = "learn"
 HELP = "learn a skill from demonstration files (smoothing, decomposition, grouping)"
 
@@ -90,6 +92,7 @@ def summary(result: Any, skill_path: Path) -> dict[str, Any]:
         "significant_points": {
             f"{a.demo}/{a.arm}": len(a.smoothed.significant) for a in result.analyses
         },
+        "versions": software_versions(),
     }
 
 

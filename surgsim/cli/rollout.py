@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from surgsim.provenance import software_versions
+
 COMMAND = "rollout"
 HELP = "roll a learned skill out once in a randomised scene and score the knot"
 
@@ -125,6 +127,7 @@ def run(args: argparse.Namespace) -> int:
         "scene": spec.as_dict(),
         "result": result.as_dict(),
         "video": None if args.video is None else str(args.video),
+        "versions": software_versions(),
     }
     if args.json:
         json.dump(out, sys.stdout, indent=1)

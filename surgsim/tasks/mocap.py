@@ -361,27 +361,35 @@ def _sample_index(plan: Demonstration, t: float) -> int:
 _BLEND_S = 0.3
 
 
+def _phase_start(knot: ScriptedKnot, name: str) -> float:
+    """Start (s) of the first phase of ``knot`` called ``name``."""
+    return next(p.start for p in knot.phases if p.name == name)
+
+
 def _spliced(
     run: Demonstration,
     phases: list[Phase],
-    keep: np.ndarray,
     fresh: ScriptedKnot,
     k: int,
-    unwind: bool,
     at: int,
+    back_from: int | None = None,
 ) -> tuple[Demonstration, list[Phase], float]:
-    """The samples ``keep`` of ``run`` in that order, then ``fresh`` from its wind of throw
-    ``k`` on, resampled on one clock from t = 0; with phases to match.
+    """``run`` up to its sample ``at`` (throw ``k``'s wind's start), then ``fresh`` from its
+    own wind of throw ``k`` on, resampled on one clock from t = 0; with phases to match.
 
-    ``keep`` starts with ``run``'s first samples; with ``unwind`` it then runs back (the wind
-    and pull so far, backwards) and a phase ``throw{k}/unwind`` marks that stretch. ``fresh``
-    takes over from ``run``'s sample ``at`` (its wind's start): where their tool tips differ
-    there (another seed's tremor), the difference is eased out over :data:`_BLEND_S`, so the
-    splice is continuous. Both sample at ``run.rate_hz``. Returns the plan, its phases and the
-    offset of ``fresh``'s times in it (s).
+    With ``back_from``, ``run`` goes on to that sample and then back to ``at`` (the wind and
+    pull so far, backwards; a phase ``throw{k}/unwind`` marks that stretch) before ``fresh``
+    takes over. Where the tool tips of ``fresh`` and of ``run``'s sample ``at`` differ
+    (another seed's tremor), the difference is eased out over :data:`_BLEND_S`, so the splice
+    is continuous. Both sample at ``run.rate_hz``. Returns the plan, its phases and the offset
+    of ``fresh``'s times in it (s).
     """
     rate = run.rate_hz
-    fresh_wind = next(p.start for p in fresh.phases if p.name == f"throw{k}/wind")
+    if back_from is None:
+        keep = np.arange(at)
+    else:
+        keep = np.concatenate([np.arange(back_from + 1), np.arange(back_from - 1, at, -1)])
+    fresh_wind = _phase_start(fresh, f"throw{k}/wind")
     first = _sample_index(fresh.plan, fresh_wind)
     tracks = {}
     for side in SIDES:
@@ -398,10 +406,9 @@ def _spliced(
         )
     offset = (len(keep) - first) / rate
     # Where run's phases stop: the turn of an unwind, or the re-made wind's start.
-    turn = int(np.argmax(np.diff(keep) != 1)) if unwind else len(keep)
-    t_turn = min(turn / rate, fresh_wind + offset)
+    t_turn = min((at if back_from is None else back_from) / rate, fresh_wind + offset)
     out = [Phase(p.name, p.start, min(p.end, t_turn)) for p in phases if p.start < t_turn - 1e-9]
-    if unwind:
+    if back_from is not None:
         out.append(Phase(f"throw{k}/unwind", t_turn, (len(keep) - 1) / rate))
     out += [Phase(p.name, p.start + offset, p.end + offset) for p in fresh.phases
             if p.start >= fresh_wind - 1e-9]  # fmt: skip
@@ -481,7 +488,7 @@ def tie_scripted(
         return not parts[-1].unstable
 
     for k in range(len(params.throws)):
-        wind_t = next(p.start for p in knot.phases if p.name == f"throw{k}/wind")
+        wind_t = _phase_start(knot, f"throw{k}/wind")
         if closed_loop:
             if not upto(wind_t + offset):
                 return ScriptedKnot(run, tuple(phases), base), _joined(parts)
@@ -491,14 +498,14 @@ def tie_scripted(
                 shifts[k] = seen
                 knot = scripted_knot(params, **inputs, wrap_shift=dict(shifts))
                 at = _sample_index(run, wind_t + offset)
-                run, phases, offset = _spliced(run, phases, np.arange(at), knot, k, False, at)
+                run, phases, offset = _spliced(run, phases, knot, k, at)
         name = _checked_name(params, k) if rewinds else None
         if name is None:
             continue
-        pull_t = next(p.start for p in knot.phases if p.name == f"throw{k}/pull")
         rng = np.random.default_rng([params.seed, k])
         for attempt in range(rewinds + 1):
-            check = _sample_index(run, pull_t + offset + CHECK_INTO_PULL)
+            pull = _phase_start(knot, f"throw{k}/pull") + offset
+            check = _sample_index(run, pull + CHECK_INTO_PULL)
             if not upto(check / run.rate_hz):
                 return ScriptedKnot(run, tuple(phases), base), _joined(parts)
             if attempt == rewinds or _reads(scene, name):
@@ -512,10 +519,8 @@ def tie_scripted(
                 params = dataclasses.replace(params, seed=seed)
             knot = scripted_knot(params, **inputs, wrap_shift=dict(shifts))
             wind = _sample_index(run, wind_t + offset)
-            keep = np.concatenate([np.arange(check + 1), np.arange(check - 1, wind, -1)])
-            run, phases, offset = _spliced(run, phases, keep, knot, k, True, wind)
-            wind_t = next(p.start for p in knot.phases if p.name == f"throw{k}/wind")
-            pull_t = next(p.start for p in knot.phases if p.name == f"throw{k}/pull")
+            run, phases, offset = _spliced(run, phases, knot, k, wind, back_from=check)
+            wind_t = _phase_start(knot, f"throw{k}/wind")
     upto(float(run.arms["left"].t[-1]))
     return ScriptedKnot(run, tuple(phases), base), _joined(parts)
 
