@@ -67,7 +67,7 @@ class KnotDemoConfig:
         eye_size: (width, height) of each endoscope eye in pixels; the overview is twice that.
     """
 
-    demo_seeds: tuple[int, ...] = (12, 13)
+    demo_seeds: tuple[int, ...] = (0, 1)
     scene_seed: int = 1
     workers: int = 2
     video_fps: int = 15

@@ -55,13 +55,15 @@ def _segment_distances(points: np.ndarray) -> np.ndarray:
     return d.reshape(len(i), -1).min(axis=1)
 
 
-def _inside_tissue(scene: Scene, data: mujoco.MjData, points: np.ndarray) -> np.ndarray:
-    """Whether each point (n, 3) lies inside the tissue pad by more than the thread radius."""
+def _inside_tissue(
+    scene: Scene, data: mujoco.MjData, points: np.ndarray, depth: float = 0.0004
+) -> np.ndarray:
+    """Whether each point (n, 3) lies inside the tissue pad by more than ``depth`` (m)."""
     geom = scene.model.geom("tissue_collision")
     centre = data.geom_xpos[geom.id]
     rot = data.geom_xmat[geom.id].reshape(3, 3)
     local = (points - centre) @ rot
-    return np.all(np.abs(local) < geom.size - 0.0004, axis=1)
+    return np.all(np.abs(local) < geom.size - depth, axis=1)
 
 
 @pytest.mark.parametrize("variant", ["full", "light"])
@@ -145,7 +147,13 @@ def test_one_second_of_random_control_stays_sane(variant: str, seed: int) -> Non
         if step % 10 == 0:
             points = thread_points(model, data, scene.suture)
             min_gap = min(min_gap, _segment_distances(points).min())
-            assert not np.any(_inside_tissue(scene, data, points[free])), step
+            # An impact may sink the thread into the pad while its soft contact stops it (about
+            # speed x its 2 ms time constant: the tail whipped onto the pad at step 172 of
+            # (full, 0) sank to 0.6 mm under the surface and was out 20 ms later); passing
+            # through would take it far deeper, and it must not stay in.
+            assert not np.any(_inside_tissue(scene, data, points[free], depth=0.0008)), step
+    points = thread_points(model, data, scene.suture)
+    assert not np.any(_inside_tissue(scene, data, points[free]))
     assert np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
     assert all(w.number == 0 for w in data.warning)
     # Nothing explodes: full-range random torque spins the light joints fastest (instrument

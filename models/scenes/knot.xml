@@ -2,7 +2,7 @@
 <mujoco model="surgsim_full">
   <compiler angle="radian"/>
 
-  <option timestep="0.001" integrator="discrete"/>
+  <option timestep="0.001" impratio="100" integrator="discrete" cone="elliptic"/>
 
   <size nkey="1"/>
 

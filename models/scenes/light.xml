@@ -1,7 +1,7 @@
 <mujoco model="light">
   <compiler angle="radian"/>
 
-  <option timestep="0.001" integrator="discrete"/>
+  <option timestep="0.001" impratio="100" integrator="discrete" cone="elliptic"/>
 
   <size nkey="1"/>
 

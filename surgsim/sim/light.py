@@ -28,6 +28,7 @@ from surgsim.sim.suture import (
     SutureConfig,
     SutureHandles,
     add_suture,
+    set_solver_options,
 )
 
 __all__ = [
@@ -195,10 +196,7 @@ def build_light_spec(config: LightConfig | None = None) -> tuple[mujoco.MjSpec, 
     spec = mujoco.MjSpec()
     spec.modelname = "light"
     spec.compiler.degree = False
-    spec.option.timestep = cfg.timestep
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_DISCRETE
-    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
-    spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL  # about 2x faster than elliptic here
+    set_solver_options(spec, cfg.timestep)
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
     spec.stat.center = np.asarray(cfg.stitch_pos) + np.array([0, 0, 0.03])

@@ -29,7 +29,7 @@ import numpy as np
 from surgsim.errors import SurgsimError
 from surgsim.sim.grasp import Grasp, GraspConfig, declare_grasp
 from surgsim.sim.robot import ArmMount, attach_arm
-from surgsim.sim.suture import SutureConfig, SutureHandles, add_suture
+from surgsim.sim.suture import SutureConfig, SutureHandles, add_suture, set_solver_options
 
 __all__ = [
     "DEFAULT_ARMS",
@@ -426,11 +426,7 @@ def _insert_through_port(
 
 
 def _set_options(spec: mujoco.MjSpec, config: SceneConfig) -> None:
-    # The thread's discrete elastic rod needs the discrete integrator and Newton (design.md).
-    spec.option.timestep = config.timestep
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_DISCRETE
-    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
-    spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
+    set_solver_options(spec, config.timestep)  # the thread's needs (suture.py, design.md)
 
 
 def _attach_arms(

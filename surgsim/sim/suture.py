@@ -33,6 +33,7 @@ import numpy as np
 from surgsim.errors import SurgsimError
 
 __all__ = [
+    "IMPRATIO",
     "INSTRUMENT_CONTACT",
     "NEEDLE_CONTACT",
     "SUTURE_XML",
@@ -41,6 +42,7 @@ __all__ = [
     "SutureConfig",
     "SutureHandles",
     "add_suture",
+    "set_solver_options",
     "standalone_spec",
     "thread_points",
     "write_suture_xml",
@@ -54,6 +56,33 @@ INSTRUMENT_CONTACT = (4, 1)
 
 SUTURE_XML = Path(__file__).resolve().parents[2] / "models" / "suture" / "suture.xml"
 _DENSE = 4000  # samples of the dense centre-line before resampling to vertices
+
+#: Ratio of frictional to normal constraint impedance (MuJoCo's ``impratio``). MuJoCo's
+#: friction is a soft constraint: at the default 1 a contact loaded below its Coulomb limit
+#: still creeps. The thread over a capstan (``tests/test_friction.py``; Coulomb's limit is the
+#: tension ratio exp(mu pi) = 2.57 for mu = 0.3), in 1 s: with the default pyramidal cone it
+#: creeps 1.8 mm at ratio 2.0 and 13 mm at 2.4; with the elliptic cone and 100, 0.012 mm and
+#: 0.18 mm, and above the limit it slides off as Coulomb friction does. A knot holds by
+#: friction.
+IMPRATIO = 100.0
+
+
+def set_solver_options(spec: mujoco.MjSpec, timestep: float = 0.001) -> None:
+    """The physics options every scene with the thread uses.
+
+    The thread's discrete elastic rod needs the discrete integrator (flex elasticity is not
+    integrated implicitly) and Newton's solver; friction uses the elliptic cone with
+    :data:`IMPRATIO`, so that thread contacts obey Coulomb's limit instead of creeping.
+
+    Args:
+        spec: the spec to set (``spec.option``).
+        timestep: physics timestep (s).
+    """
+    spec.option.timestep = timestep
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_DISCRETE
+    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = IMPRATIO
 
 
 @dataclass(frozen=True)
@@ -562,10 +591,7 @@ def standalone_spec(config: SutureConfig | None = None) -> tuple[mujoco.MjSpec, 
     spec = mujoco.MjSpec()
     spec.modelname = "suture"
     spec.compiler.degree = False
-    spec.option.timestep = 0.001
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_DISCRETE
-    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
-    spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL  # about 2x faster than elliptic here
+    set_solver_options(spec)
     spec.stat.center = [0.0, 0.0, 0.02]
     spec.stat.extent = 0.15
     spec.worldbody.add_light(name="top", pos=[0, -0.3, 0.6], dir=[0, 0.45, -1])

@@ -1,0 +1,104 @@
+"""Thread friction against an analytic case: the capstan equation.
+
+A thread over a fixed round post carries weights at its two ends. By the capstan (Euler-
+Eytelwein) equation it stays put while the heavier weight is less than exp(mu theta) times the
+lighter (theta = pi for a half wrap) and slides off above. A knot holds by this friction, so the
+scenes' physics options (:func:`surgsim.sim.suture.set_solver_options`) must give it.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from surgsim.sim.suture import IMPRATIO, SutureConfig, set_solver_options
+
+POST_RADIUS = 0.005  # m
+LIGHT_WEIGHT = 0.002  # kg
+CAPSTAN_LIMIT = float(np.exp(SutureConfig().friction * np.pi))  # 2.57 for mu = 0.3
+
+
+def _capstan(ratio: float, options: str = "scene") -> mujoco.MjModel:
+    """The thread of :class:`SutureConfig` over a horizontal post, weights 1 : ``ratio``.
+
+    ``options``: ``"scene"`` for :func:`set_solver_options`, ``"default"`` for MuJoCo's
+    default friction (pyramidal cone, impratio 1) with the same integrator and solver.
+    """
+    cfg = SutureConfig()
+    edge = cfg.edge_length
+    r = POST_RADIUS + cfg.radius
+    legs = 8
+    down = [(-r, 0.0, -edge * k) for k in range(legs, 0, -1)]
+    over = [(-r * np.cos(a), 0.0, r * np.sin(a)) for a in np.linspace(0.0, np.pi, 11)]
+    up = [(r, 0.0, -edge * k) for k in range(1, legs + 1)]
+    points = np.array(down + over + up)
+    n = len(points)
+    imp = " ".join(f"{v:g}" for v in cfg.contact_solimp)
+    spec = mujoco.MjSpec.from_string(
+        f"""<mujoco><worldbody>
+  <geom name="post" type="capsule" fromto="0 -0.02 0 0 0.02 0" size="{POST_RADIUS}"
+        friction="{cfg.friction}"/>
+  <flexcomp name="thread" type="direct" dim="1" radius="{cfg.radius}" mass="{cfg.mass}"
+            point="{" ".join(f"{v:.9g}" for v in points.ravel())}"
+            element="{" ".join(f"{k} {k + 1}" for k in range(n - 1))}">
+    <elasticity young="{cfg.young}" poisson="{cfg.poisson}" damping="{cfg.damping}"/>
+    <edge equality="true" solimp="0.999 0.9999 0.0001" solref="{cfg.edge_timeconst} 1"/>
+    <contact selfcollide="none" condim="3" friction="{cfg.friction}"
+             solref="{cfg.contact_timeconst} 1" solimp="{imp}"/>
+  </flexcomp>
+  <body name="light" pos="{points[0, 0]} 0 {points[0, 2] - 0.002}">
+    <freejoint/><geom type="sphere" size="0.001" mass="{LIGHT_WEIGHT}" contype="0" conaffinity="0"/>
+  </body>
+  <body name="heavy" pos="{points[-1, 0]} 0 {points[-1, 2] - 0.002}">
+    <freejoint/>
+    <geom type="sphere" size="0.001" mass="{LIGHT_WEIGHT * ratio}" contype="0" conaffinity="0"/>
+  </body>
+</worldbody><equality>
+  <connect body1="light" body2="thread_0" anchor="0 0 0.002" solref="0.001 1"/>
+  <connect body1="heavy" body2="thread_{n - 1}" anchor="0 0 0.002" solref="0.001 1"/>
+</equality></mujoco>"""
+    )
+    for k in range(n):  # weightless thread: only the two weights pull
+        spec.body(f"thread_{k}").gravcomp = 1.0
+    set_solver_options(spec)
+    if options == "default":
+        spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
+        spec.option.impratio = 1.0
+    return spec.compile()
+
+
+def _slide(ratio: float, options: str = "scene") -> float:
+    """How far the heavy weight sinks (m) in the 1 s after 0.3 s of settling."""
+    model = _capstan(ratio, options)
+    data = mujoco.MjData(model)
+    heavy = model.body("heavy").id
+    mujoco.mj_step(model, data, 300)
+    z = data.xpos[heavy, 2]
+    mujoco.mj_step(model, data, 1000)
+    return float(z - data.xpos[heavy, 2])
+
+
+def test_scenes_use_the_elliptic_cone_with_stiff_friction() -> None:
+    spec = mujoco.MjSpec()
+    set_solver_options(spec, 0.002)
+    assert spec.option.timestep == 0.002
+    assert spec.option.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert spec.option.impratio == IMPRATIO
+
+
+@pytest.mark.parametrize("fraction", [0.6, 0.85])
+def test_thread_holds_below_the_capstan_limit(fraction: float) -> None:
+    assert _slide(fraction * CAPSTAN_LIMIT) < 0.1e-3  # measured 0.008 and 0.013 mm
+
+
+def test_thread_slides_off_above_the_capstan_limit() -> None:
+    assert _slide(1.05 * CAPSTAN_LIMIT) > 0.02
+
+
+def test_default_soft_friction_lets_the_thread_creep_below_the_limit() -> None:
+    # Why the scenes do not use MuJoCo's defaults: there the thread creeps by millimetres a
+    # second well below the limit (measured 1.8 mm at 0.78 of it, 13 mm at 0.93), a hundred
+    # times as far as with the scenes' options.
+    assert _slide(0.78 * CAPSTAN_LIMIT, "default") > 1e-3
+    assert _slide(0.93 * CAPSTAN_LIMIT, "default") > 5e-3
