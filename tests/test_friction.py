@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from surgsim.sim.suture import IMPRATIO, SutureConfig, set_solver_options
+from surgsim.sim.suture import IMPRATIO, SutureConfig, set_solver_options, thread_flexcomp
 
 POST_RADIUS = 0.005  # m
 LIGHT_WEIGHT = 0.002  # kg
@@ -20,7 +20,7 @@ CAPSTAN_LIMIT = float(np.exp(SutureConfig().friction * np.pi))  # 2.57 for mu = 
 
 
 def _capstan(ratio: float, options: str = "scene") -> mujoco.MjModel:
-    """The thread of :class:`SutureConfig` over a horizontal post, weights 1 : ``ratio``.
+    """The suture's thread (:func:`thread_flexcomp`) over a horizontal post, weights 1 : ``ratio``.
 
     ``options``: ``"scene"`` for :func:`set_solver_options`, ``"default"`` for MuJoCo's
     default friction (pyramidal cone, impratio 1) with the same integrator and solver.
@@ -34,19 +34,11 @@ def _capstan(ratio: float, options: str = "scene") -> mujoco.MjModel:
     up = [(r, 0.0, -edge * k) for k in range(1, legs + 1)]
     points = np.array(down + over + up)
     n = len(points)
-    imp = " ".join(f"{v:g}" for v in cfg.contact_solimp)
     spec = mujoco.MjSpec.from_string(
         f"""<mujoco><worldbody>
   <geom name="post" type="capsule" fromto="0 -0.02 0 0 0.02 0" size="{POST_RADIUS}"
         friction="{cfg.friction}"/>
-  <flexcomp name="thread" type="direct" dim="1" radius="{cfg.radius}" mass="{cfg.mass}"
-            point="{" ".join(f"{v:.9g}" for v in points.ravel())}"
-            element="{" ".join(f"{k} {k + 1}" for k in range(n - 1))}">
-    <elasticity young="{cfg.young}" poisson="{cfg.poisson}" damping="{cfg.damping}"/>
-    <edge equality="true" solimp="0.999 0.9999 0.0001" solref="{cfg.edge_timeconst} 1"/>
-    <contact selfcollide="none" condim="3" friction="{cfg.friction}"
-             solref="{cfg.contact_timeconst} 1" solimp="{imp}"/>
-  </flexcomp>
+  {thread_flexcomp(cfg, points, selfcollide="none")}
   <body name="light" pos="{points[0, 0]} 0 {points[0, 2] - 0.002}">
     <freejoint/><geom type="sphere" size="0.001" mass="{LIGHT_WEIGHT}" contype="0" conaffinity="0"/>
   </body>

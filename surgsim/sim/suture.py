@@ -44,6 +44,7 @@ __all__ = [
     "add_suture",
     "set_solver_options",
     "standalone_spec",
+    "thread_flexcomp",
     "thread_points",
     "write_suture_xml",
 ]
@@ -447,6 +448,32 @@ def _to_world(points: np.ndarray, pos: np.ndarray, rot: np.ndarray) -> np.ndarra
     return points @ rot.T + pos
 
 
+def thread_flexcomp(config: SutureConfig, points: np.ndarray, selfcollide: str = "auto") -> str:
+    """The thread's MJCF ``<flexcomp name="thread">``: a chain of edges through ``points``.
+
+    Args:
+        config: the thread's geometry and material (elasticity, inextensible edges, contact).
+        points: (n, 3) vertex positions (m); they are the rest shape.
+        selfcollide: the flex's ``selfcollide`` (``"none"`` for a thread that cannot meet itself).
+
+    Returns:
+        The element as text; its vertex bodies are ``thread_0 .. thread_<n-1>``.
+    """
+    cfg = config
+    pts = np.asarray(points, dtype=float)
+    ct, ca = THREAD_CONTACT
+    return f"""<flexcomp name="thread" type="direct" dim="1" radius="{cfg.radius}" mass="{cfg.mass}"
+            rgba="0.15 0.25 0.75 1"
+            point="{" ".join(f"{v:.9g}" for v in pts.ravel())}"
+            element="{" ".join(f"{k} {k + 1}" for k in range(len(pts) - 1))}">
+    <elasticity young="{cfg.young}" poisson="{cfg.poisson}" damping="{cfg.damping}"/>
+    <edge equality="true" solimp="0.999 0.9999 0.0001" solref="{cfg.edge_timeconst} 1"/>
+    <contact selfcollide="{selfcollide}" contype="{ct}" conaffinity="{ca}" condim="3"
+             friction="{cfg.friction}" solref="{cfg.contact_timeconst} 1"
+             solimp="{" ".join(f"{v:g}" for v in cfg.contact_solimp)}"/>
+  </flexcomp>"""
+
+
 def add_suture(
     spec: mujoco.MjSpec,
     *,
@@ -496,20 +523,8 @@ def add_suture(
     start = _to_world(start_local, pos, rot)
     n = cfg.segments + 1
 
-    ct, ca = THREAD_CONTACT
     child = mujoco.MjSpec.from_string(
-        f"""<mujoco><worldbody>
-  <flexcomp name="thread" type="direct" dim="1" radius="{cfg.radius}" mass="{cfg.mass}"
-            rgba="0.15 0.25 0.75 1"
-            point="{" ".join(f"{v:.9g}" for v in rest.ravel())}"
-            element="{" ".join(f"{k} {k + 1}" for k in range(n - 1))}">
-    <elasticity young="{cfg.young}" poisson="{cfg.poisson}" damping="{cfg.damping}"/>
-    <edge equality="true" solimp="0.999 0.9999 0.0001" solref="{cfg.edge_timeconst} 1"/>
-    <contact selfcollide="auto" contype="{ct}" conaffinity="{ca}" condim="3"
-             friction="{cfg.friction}" solref="{cfg.contact_timeconst} 1"
-             solimp="{" ".join(f"{v:g}" for v in cfg.contact_solimp)}"/>
-  </flexcomp>
-</worldbody></mujoco>"""
+        f"<mujoco><worldbody>{thread_flexcomp(cfg, rest)}</worldbody></mujoco>"
     )
     prefix = f"{cfg.name}/"
     spec.attach(child, frame=spec.worldbody.add_frame(), prefix=prefix)
