@@ -8,11 +8,22 @@ scenes' physics options (:func:`surgsim.sim.suture.set_solver_options`) must giv
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
 
-from surgsim.sim.suture import IMPRATIO, SutureConfig, set_solver_options, thread_flexcomp
+from surgsim.sim.light import LIGHT_XML
+from surgsim.sim.suture import (
+    IMPRATIO,
+    SUTURE_XML,
+    SutureConfig,
+    set_solver_options,
+    thread_flexcomp,
+)
+
+KNOT_XML = Path(__file__).resolve().parents[1] / "models" / "scenes" / "knot.xml"
 
 POST_RADIUS = 0.005  # m
 LIGHT_WEIGHT = 0.002  # kg
@@ -77,6 +88,11 @@ def test_scenes_use_the_elliptic_cone_with_stiff_friction() -> None:
     assert spec.option.timestep == 0.002
     assert spec.option.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
     assert spec.option.impratio == IMPRATIO
+    # ... and every shipped model with the thread was built with them.
+    for path in (SUTURE_XML, LIGHT_XML, KNOT_XML):
+        model = mujoco.MjModel.from_xml_path(str(path))
+        assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC, path.name
+        assert model.opt.impratio == IMPRATIO, path.name
 
 
 @pytest.mark.parametrize("fraction", [0.6, 0.85])

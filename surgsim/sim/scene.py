@@ -295,7 +295,7 @@ def build_spec(config: SceneConfig | None = None) -> tuple[mujoco.MjSpec, Suture
         f'<mujoco model="surgsim_{config.variant}">{includes}</mujoco>'
     )
     spec.modelname = f"surgsim_{config.variant}"
-    _set_options(spec, config)
+    set_solver_options(spec, config.timestep)  # the thread's needs (suture.py, design.md)
     heart = spec.body("heart")
     heart.pos = list(config.tissue_pos)
     heart.quat = list(np.asarray(config.tissue_quat) / np.linalg.norm(config.tissue_quat))
@@ -423,10 +423,6 @@ def _insert_through_port(
             f"through port {arm.port} (left {position_error * 1000:.1f} mm and "
             f"{np.degrees(angle):.1f} deg off); move the mount closer"
         )
-
-
-def _set_options(spec: mujoco.MjSpec, config: SceneConfig) -> None:
-    set_solver_options(spec, config.timestep)  # the thread's needs (suture.py, design.md)
 
 
 def _attach_arms(
