@@ -1,4 +1,5 @@
-"""The shipped square-knot skill (skills/knot): it loads, and plans in the light scene."""
+"""The shipped square-knot skills (skills/knot, skills/knot_one_shot): they load, and plan in
+the light scene."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ from surgsim.evaluation import EvalConfig, draw_episode, load_policy, own_scene
 from surgsim.evaluation.backends import light_start_poses
 from surgsim.policy import Fixtures, SkillPolicy
 
-SKILL = Path(__file__).resolve().parents[1] / "skills" / "knot"
+SKILLS = Path(__file__).resolve().parents[1] / "skills"
+SKILL = SKILLS / "knot"
 
 
 @pytest.fixture(scope="module")
@@ -29,8 +31,11 @@ def _light_starts(spec):
 
 
 @pytest.mark.slow
-def test_shipped_knot_plans_its_demonstration_in_its_own_scene(knot) -> None:
-    spec = own_scene(SKILL)
+@pytest.mark.parametrize("name", ["knot", "knot_one_shot"])
+def test_shipped_knot_plans_its_demonstration_in_its_own_scene(name: str) -> None:
+    knot = load_policy(SKILLS / name)
+    assert isinstance(knot, SkillPolicy) and knot.reference is not None
+    spec = own_scene(SKILLS / name)
     starts = _light_starts(spec)
     plan = knot.plan(Fixtures(spec.tissue_pos, spec.tissue_quat), starts, progress=False)
     ref = knot.reference
@@ -63,3 +68,10 @@ def test_shipped_knot_plans_in_a_drawn_scene_with_an_obstacle(knot) -> None:
         assert np.isfinite(tr.position).all() and np.all(np.diff(tr.t) > 0)
         # The plan stays in the grippers' workspace about the stitch (10 cm cube).
         assert np.abs(tr.position - np.asarray(spec.tissue_pos)).max() < 0.1
+
+
+def test_the_one_shot_skill_is_learned_from_one_demonstration() -> None:
+    from surgsim.skill import Skill
+
+    assert Skill.load(SKILLS / "knot_one_shot").n_demonstrations == 1
+    assert Skill.load(SKILL).n_demonstrations > 1
