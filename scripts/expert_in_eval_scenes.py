@@ -7,10 +7,11 @@ learned from it can reach in that scene family.
 Episode ``i`` is the scene ``surgsim eval --seed S`` draws for it (``draw_episode``: stitch pose,
 the right gripper's start offset; the ball is drawn too, but the light scene has no obstacle
 bodies and the expert does not plan around it). The expert ties the square knot there open
-loop (``tie_scripted``, plan seed ``i``). Then the jaws open, the thread rests 1 s, and the knot
-is read and pulled at 1 N (``score_suture``), as ``python -m surgsim.tasks.mocap`` scores its
-ties. ``--rot-range`` replaces the eval's tilt and turn ranges (rad). The other draws stay the
-same, so ``0 0 0.3`` gives the same scenes with the tissue level.
+loop and is scored as ``python -m surgsim.tasks.mocap`` scores its ties (``tie_light_knot``
+with the episode's scene, ``light_config``, and plan seed ``i``: the jaws open, the thread rests
+1 s, the knot is read and pulled at 1 N). ``--rot-range`` replaces the eval's tilt and turn
+ranges (rad). The other draws stay the same, so ``0 0 0.3`` gives the same scenes with the
+tissue level.
 
 One JSON line per episode, then the totals. On 2026-12-18 (MuJoCo 4.1.0), the first 20 of
 ``--seed 0`` tied 10 as drawn and 19 with ``--rot-range 0 0 0.3``.
@@ -21,51 +22,21 @@ from __future__ import annotations
 import argparse
 import functools
 import json
-import time
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import nullcontext
-
-import numpy as np
 
 
 def tie_in_episode(index: int, seed: int, rot_range: tuple[float, float, float] | None) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored."""
     from surgsim.evaluation import EvalConfig, draw_episode
-    from surgsim.policy.fixtures import quat_wxyz_to_matrix
-    from surgsim.scoring import SecurityConfig, score_suture
-    from surgsim.sim.light import LightConfig, LightScene
-    from surgsim.tasks.mocap import open_jaws, rest, tie_scripted
-    from surgsim.tasks.scripted import KnotParams
+    from surgsim.evaluation.backends import light_config
+    from surgsim.tasks.mocap import tie_light_knot
 
     config = EvalConfig() if rot_range is None else EvalConfig(rot_range=rot_range)
     spec = draw_episode(seed, index, config)
-    # As the eval's light backend places the right gripper (its offset is in the world).
-    turn = quat_wxyz_to_matrix(spec.tissue_quat)
-    right = np.asarray(LightConfig().right_start) + turn.T @ np.asarray(spec.start_offset)
-    scene = LightScene(
-        LightConfig(
-            stitch_pos=spec.tissue_pos,
-            stitch_quat=spec.tissue_quat,
-            right_start=tuple(float(v) for v in right),
-        )
-    )
-    clock = time.perf_counter()
-    _, result = tie_scripted(scene, KnotParams(seed=index), progress=False)
-    out = {"index": index, "obstacle": spec.obstacle is not None}
-    if result.unstable:
-        return {**out, "knot": "unstable", "held": False, "success": False}
-    open_jaws(scene)  # no grasp takes the pull
-    rest(scene, 1.0)
-    score = score_suture(scene.model, scene.data, scene.suture, security=SecurityConfig())
-    held = score.security is not None and bool(score.security.held)
-    return {
-        **out,
-        "knot": score.knot.name,
-        "held": held,
-        "success": score.knot.name == "square" and held,
-        "wall_seconds": time.perf_counter() - clock,
-    }
+    result = tie_light_knot(index, config=light_config(spec), progress=False)
+    return {"index": index, "obstacle": spec.obstacle is not None, **result.summary()}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -95,7 +66,7 @@ def main(argv: list[str] | None = None) -> int:
     total = {
         "episodes": len(results),
         "tied_and_held": sum(r["success"] for r in results),
-        "knots": dict(Counter(r["knot"] for r in results)),
+        "knots": dict(Counter(r["knot_name"] for r in results)),
         "rot_range": rot,
         "versions": software_versions(),
     }

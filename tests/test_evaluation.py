@@ -297,3 +297,16 @@ def test_the_demo_films_the_endoscope_pair_above_the_overview(small_skill, tmp_p
     assert sum(1 for _ in frames) == pytest.approx(6, abs=1)
     with pytest.raises(SurgsimError, match="divisor of 30"):
         KnotDemoConfig(video_fps=20)
+
+
+def test_light_config_starts_the_right_gripper_offset_in_the_world() -> None:
+    from surgsim.evaluation.backends import light_config, light_start_poses
+    from surgsim.sim.light import LightConfig, LightScene
+
+    spec = draw_episode(0, 3, EvalConfig(backend="light", start_offset=0.005))
+    assert np.linalg.norm(spec.start_offset) > 0.001
+    moved = light_start_poses(LightScene(light_config(spec)))["right"][0]
+    home = light_start_poses(
+        LightScene(LightConfig(stitch_pos=spec.tissue_pos, stitch_quat=spec.tissue_quat))
+    )["right"][0]
+    np.testing.assert_allclose(moved - home, spec.start_offset, atol=1e-9)

@@ -24,9 +24,16 @@ from surgsim.policy import Fixtures, PolicyPlan, ReplayPolicy, SkillPolicy
 from surgsim.scoring import KnotScoreConfig, SecurityConfig, SutureScore, score_suture
 
 if TYPE_CHECKING:
-    from surgsim.sim.light import LightScene
+    from surgsim.sim.light import LightConfig, LightScene
 
-__all__ = ["cut_plan", "failed_result", "light_start_poses", "run_light", "run_robot"]
+__all__ = [
+    "cut_plan",
+    "failed_result",
+    "light_config",
+    "light_start_poses",
+    "run_light",
+    "run_robot",
+]
 
 _SIDES = ("left", "right")
 
@@ -219,6 +226,22 @@ def light_start_poses(scene: LightScene) -> dict[str, tuple[np.ndarray, np.ndarr
     return out
 
 
+def light_config(spec: EpisodeSpec) -> LightConfig:
+    """The light scene of episode ``spec``: its stitch pose, and the right gripper started at
+    its home (stitch frame) moved by the episode's start offset (world, m)."""
+    from surgsim.policy.fixtures import quat_wxyz_to_matrix
+    from surgsim.sim.light import LightConfig
+
+    turn = quat_wxyz_to_matrix(spec.tissue_quat)
+    home = np.asarray(LightConfig().right_start)
+    right_start = home + turn.T @ np.asarray(spec.start_offset)
+    return LightConfig(
+        stitch_pos=spec.tissue_pos,
+        stitch_quat=spec.tissue_quat,
+        right_start=tuple(float(v) for v in right_start),
+    )
+
+
 def run_light(
     policy: SkillPolicy | ReplayPolicy,
     spec: EpisodeSpec,
@@ -233,21 +256,12 @@ def run_light(
     of the state and is not filmed).
     """
     from surgsim.flow import Sphere
-    from surgsim.policy.fixtures import quat_wxyz_to_matrix
-    from surgsim.sim.light import LightConfig, LightScene
+    from surgsim.sim.light import LightScene
     from surgsim.tasks.mocap import execute_plan, rest
 
     clock = time.perf_counter()
-    turn = quat_wxyz_to_matrix(spec.tissue_quat)
-    home = np.asarray(LightConfig().right_start)
-    right_start = home + turn.T @ np.asarray(spec.start_offset)
     try:
-        scene = LightScene(
-            LightConfig(
-                stitch_pos=spec.tissue_pos, stitch_quat=spec.tissue_quat,
-                right_start=tuple(float(v) for v in right_start),
-            )
-        )  # fmt: skip
+        scene = LightScene(light_config(spec))
     except SurgsimError as exc:
         return failed_result(spec, "start", str(exc), clock)
     model, data = scene.model, scene.data

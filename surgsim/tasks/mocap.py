@@ -639,6 +639,7 @@ def tie_light_knot(
     rewinds: int = 0,
     reseed: bool = False,
     progress: bool | None = None,
+    config: LightConfig | None = None,
 ) -> LightKnotResult:
     """Tie the scripted knot in the light scene of episode ``seed`` and score it.
 
@@ -647,12 +648,14 @@ def tie_light_knot(
     for 1 s, the knot is read (:func:`surgsim.scoring.score_knot`) and, with ``pull_test``, its
     ends are pulled apart at 1 N (:func:`surgsim.scoring.score_suture`). ``closed_loop``
     aims each wind at the long end seen as it begins, and ``rewinds`` > 0 lets the expert
-    unwind and wind again a throw that has not caught (:func:`tie_scripted`).
+    unwind and wind again a throw that has not caught (:func:`tie_scripted`). ``config``
+    gives the scene instead (e.g. an eval episode's,
+    :func:`surgsim.evaluation.backends.light_config`); ``seed`` still seeds the plan.
     """
     from surgsim.scoring import SecurityConfig, score_suture
 
     base = dataclasses.replace(params or KnotParams(), seed=seed)
-    scene = LightScene(varied_config(seed, vary))
+    scene = LightScene(varied_config(seed, vary) if config is None else config)
     knot, result = tie_scripted(
         scene, base, closed_loop=closed_loop, rewinds=rewinds, reseed=reseed, progress=progress
     )
