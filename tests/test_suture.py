@@ -135,6 +135,45 @@ def test_added_at_a_tilted_stitch_on_a_named_tissue() -> None:
     assert all(model.equality(name).obj2id == tissue.id for name in handles.anchor_equalities)
 
 
+def _start_in_stitch_frame(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The start state of a suture added at ``quat``, in its stitch frame: thread points (n, 3),
+    needle position (3,) and rotation (3, 3), and the needle's rest rotation (3, 3)."""
+    spec = mujoco.MjSpec()
+    pos = np.array([0.02, -0.01, 1.0])
+    tissue = spec.worldbody.add_body(name="tissue", pos=pos, quat=quat)
+    tissue.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.01, 0, 0], contype=0, conaffinity=0)
+    handles = add_suture(spec, stitch_pos=pos, stitch_quat=quat, tissue_body="tissue")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    handles.set_start_state(model, data)
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, quat / np.linalg.norm(quat))
+    rot = rot.reshape(3, 3)
+    needle = model.body(handles.needle_body).id
+    rest = np.zeros(9)
+    mujoco.mju_quat2Mat(rest, model.body_quat[needle])
+    return (
+        (thread_points(model, data, handles) - pos) @ rot,
+        rot.T @ (data.xpos[needle] - pos),
+        rot.T @ data.xmat[needle].reshape(3, 3),
+        rot.T @ rest.reshape(3, 3),
+    )
+
+
+@pytest.mark.parametrize("rotvec", [(0.1, -0.08, 0.3), (0.0, 0.0, 0.4), (-0.3, 0.2, -1.0)])
+def test_start_state_turns_with_the_tissue(rotvec: tuple[float, float, float]) -> None:
+    """A tilted or turned tissue starts as the level one, turned: thread and needle alike (the
+    needle's start edge is along the tissue's normal, where its roll once came from the
+    world's axes, so tilted scenes started with the needle rolled anywhere)."""
+    from scipy.spatial.transform import Rotation
+
+    level = _start_in_stitch_frame(np.array([1.0, 0.0, 0.0, 0.0]))
+    turned = _start_in_stitch_frame(Rotation.from_rotvec(rotvec).as_quat()[[3, 0, 1, 2]])
+    # (The thread's points pass through the MJCF text at 9 digits: nm in a world at 1 m.)
+    for a, b in zip(level, turned, strict=True):
+        np.testing.assert_allclose(b, a, atol=2e-8)
+
+
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
