@@ -26,6 +26,18 @@ def test_committed_light_xml_is_current_and_loads(tmp_path: object) -> None:
     assert np.linalg.norm(data.site_xpos[needle] - data.site_xpos[tip]) < 0.001
 
 
+def test_gravity_is_an_option_and_is_checked() -> None:
+    from surgsim.errors import SurgsimError
+    from surgsim.sim.light import LightConfig
+
+    assert np.array_equal(LightScene().model.opt.gravity, [0.0, 0.0, -9.81])
+    turned = LightScene(LightConfig(gravity=(0.5, -0.2, -9.79)))
+    assert np.array_equal(turned.model.opt.gravity, [0.5, -0.2, -9.79])
+    for bad in ((0.0, -9.81), (0.0, 0.0, float("nan"))):
+        with pytest.raises(SurgsimError, match=r"LightConfig\.gravity"):
+            LightConfig(gravity=bad)
+
+
 def test_light_scene_rests_quietly() -> None:
     scene = LightScene()
     start = scene.thread_points()

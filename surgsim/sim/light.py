@@ -65,6 +65,10 @@ class LightConfig:
         suture: thread and needle.
         grasp: grasp tolerances.
         right_start: (3,) start position of the right gripper's tip in the stitch frame (m).
+        gravity: (3,) gravitational acceleration, world frame (m/s^2). Turned with a tilted
+            tissue (``stitch frame @ (0, 0, -9.81)``) it makes the scene the level one turned,
+            which is how ``scripts/expert_in_eval_scenes.py --gravity-with-tissue`` tells the
+            tilt's effect through gravity from the rest.
     """
 
     stitch_pos: tuple[float, float, float] = (0.0, 0.0, 1.0)
@@ -74,8 +78,14 @@ class LightConfig:
     suture: SutureConfig = field(default_factory=SutureConfig)
     grasp: GraspConfig = field(default_factory=GraspConfig)
     right_start: tuple[float, float, float] = (0.03, 0.02, 0.03)
+    gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
 
     def __post_init__(self) -> None:
+        g = np.asarray(self.gravity, dtype=float)
+        if g.shape != (3,) or not np.isfinite(g).all():
+            raise SurgsimError(
+                f"LightConfig.gravity: expected 3 finite numbers (m/s^2), got {self.gravity!r}"
+            )
         if not np.isfinite(self.timestep) or not 0 < self.timestep <= 0.005:
             raise SurgsimError(
                 f"LightConfig.timestep: expected 0 < timestep <= 0.005 s, got {self.timestep}"
@@ -197,6 +207,7 @@ def build_light_spec(config: LightConfig | None = None) -> tuple[mujoco.MjSpec, 
     spec.modelname = "light"
     spec.compiler.degree = False
     set_solver_options(spec, cfg.timestep)
+    spec.option.gravity = [float(v) for v in cfg.gravity]
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
     spec.stat.center = np.asarray(cfg.stitch_pos) + np.array([0, 0, 0.03])
