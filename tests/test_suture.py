@@ -135,7 +135,9 @@ def test_added_at_a_tilted_stitch_on_a_named_tissue() -> None:
     assert all(model.equality(name).obj2id == tissue.id for name in handles.anchor_equalities)
 
 
-def _start_in_stitch_frame(quat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _start_in_stitch_frame(
+    quat: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The start state of a suture added at ``quat``, in its stitch frame: thread points (n, 3),
     needle position (3,) and rotation (3, 3), and the needle's rest rotation (3, 3)."""
     spec = mujoco.MjSpec()

@@ -535,12 +535,10 @@ def add_suture(
     # Needle: its frame at rest is aligned with the rest shape's last edge so that the connect
     # anchors computed by the compiler (at qpos0 = rest) are exact.
     # Both frames are made in the stitch frame and turned with it, so a tilted or turned tissue
-    # starts the needle as the level one does, turned. (The start edge is along the tissue's
-    # normal, where _frame falls back on a fixed axis: made in the world, that axis, and so the
-    # needle's roll on its thread, did not turn with the tissue, and a tilted scene started with
-    # the needle rolled anywhere, which changed where it fell once put down.)
-    # (The edges are taken from the world points and turned back, not from the local ones, so
-    # that the untilted, unturned scene starts bit for bit as before.)
+    # starts the needle as the level one does, turned. The start edge is along the tissue's
+    # normal, where _frame falls back on a fixed axis; made in the world, that axis (and so the
+    # needle's roll on its thread, and where it falls once put down) did not turn with the
+    # tissue. The edges are the world points' turned back, so the untilted scene is unchanged.
     up = np.array([0.0, 0.0, 1.0])
     rest_frame = rot @ _frame(rot.T @ (rest[-1] - rest[-2]), up)
     start_frame = rot @ _frame(rot.T @ (start[-1] - start[-2]), up)
