@@ -64,13 +64,13 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seed", type=int, default=0, help="the eval's seed (0)")
-    parser.add_argument("--first", type=int, default=0, help="first episode (0)")
-    parser.add_argument("--episodes", type=int, default=20, help="how many episodes (20)")
+    # --only names the episodes itself: given with --first or --episodes, one would be ignored.
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("--only", type=int, nargs="+", default=None, help="these episodes")
+    parser.add_argument("--first", type=int, default=None, help="first episode (0)")
+    which.add_argument("--episodes", type=int, default=None, help="how many episodes (20)")
     parser.add_argument(
         "--rot-range", type=float, nargs=3, default=None, help="tilt and turn ranges (rad)"
-    )
-    parser.add_argument(
-        "--only", type=int, nargs="+", default=None, help="these episodes (not --first/--episodes)"
     )
     parser.add_argument(
         "--gravity-with-tissue",
@@ -79,6 +79,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
+    if args.only is not None and args.first is not None:
+        parser.error("--first: not with --only, which names the episodes")
+    args.first = 0 if args.first is None else args.first
+    args.episodes = 20 if args.episodes is None else args.episodes
     for name, least in (("seed", 0), ("first", 0), ("episodes", 1), ("workers", 1)):
         if getattr(args, name) < least:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")

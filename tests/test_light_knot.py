@@ -6,7 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from surgsim.sim.light import LIGHT_XML, LightScene, write_light_xml
+from surgsim.errors import SurgsimError
+from surgsim.sim.light import LIGHT_XML, LightConfig, LightScene, write_light_xml
 from surgsim.tasks.mocap import crossings, execute_plan, light_knot_plan, rest
 from surgsim.tasks.scripted import KnotParams
 
@@ -27,9 +28,6 @@ def test_committed_light_xml_is_current_and_loads(tmp_path: object) -> None:
 
 
 def test_gravity_is_an_option_and_is_checked() -> None:
-    from surgsim.errors import SurgsimError
-    from surgsim.sim.light import LightConfig
-
     assert np.array_equal(LightScene().model.opt.gravity, [0.0, 0.0, -9.81])
     turned = LightScene(LightConfig(gravity=(0.5, -0.2, -9.79)))
     assert np.array_equal(turned.model.opt.gravity, [0.5, -0.2, -9.79])
