@@ -44,6 +44,8 @@ def test_record_one_throw_writes_a_demonstration_and_a_summary(
         (["--seed", "-3"], "--seed"),
         (["--throws", "half,reef"], "--throws"),
         (["--speed", "0"], "--speed"),
+        (["--tries", "0"], "--tries"),
+        (["--tries", "2"], "--scene light"),
     ],
 )
 def test_record_bad_arguments_exit_2(

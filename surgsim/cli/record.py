@@ -47,6 +47,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="robots: the full scene through the trocar-constrained controller (default); "
         "light: the tissue pad and two mocap grippers, where the scripted knot ties today",
     )
+    parser.add_argument(
+        "--tries",
+        type=int,
+        default=1,
+        help="light scene: the expert looks ahead in the simulator and tries each throw up to "
+        "this many times, keeping the first that reads right (1: open loop, the default)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -74,6 +81,12 @@ def run(args: argparse.Namespace) -> int:
         )
     if not args.speed > 0:
         raise SurgsimError(f"--speed: {args.speed}, expected a positive scale")
+    if args.tries < 1:
+        raise SurgsimError(f"--tries: {args.tries}, expected at least 1")
+    if args.tries > 1 and args.scene != "light":
+        raise SurgsimError(
+            "--tries: the looking-ahead expert runs in the light scene only (pass --scene light)"
+        )
     seeds = list(range(args.seed, args.seed + args.episodes))
     targets = [episode_path(out, s) for s in seeds] + [out / "record.json"]
     existing = [str(p) for p in targets if p.exists()]
@@ -140,7 +153,9 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
     episodes = []
     bar = tqdm(seeds, desc="record", unit="episode", disable=True if args.no_progress else None)
     for seed in bar:
-        result = tie_light_knot(seed, params, pull_test=not args.no_pull_test, progress=False)
+        result = tie_light_knot(
+            seed, params, pull_test=not args.no_pull_test, tries=args.tries, progress=False
+        )
         path = save_demonstration(result.demonstration, episode_path(out, seed), force=args.force)
         entry = {
             "seed": seed,

@@ -373,9 +373,12 @@ def _spliced(
     k: int,
     at: int,
     back_from: int | None = None,
+    phase: str = "wind",
 ) -> tuple[Demonstration, list[Phase], float]:
     """``run`` up to its sample ``at`` (throw ``k``'s wind's start), then ``fresh`` from its
-    own wind of throw ``k`` on, resampled on one clock from t = 0; with phases to match.
+    own wind of throw ``k`` on, on one clock (``fresh``'s samples follow ``run``'s kept ones
+    at ``run.rate_hz``); with phases to match. ``phase`` names another phase of throw ``k``
+    to splice at instead of its wind.
 
     With ``back_from``, ``run`` goes on to that sample and then back to ``at`` (the wind and
     pull so far, backwards; a phase ``throw{k}/unwind`` marks that stretch) before ``fresh``
@@ -389,7 +392,7 @@ def _spliced(
         keep = np.arange(at)
     else:
         keep = np.concatenate([np.arange(back_from + 1), np.arange(back_from - 1, at, -1)])
-    fresh_wind = _phase_start(fresh, f"throw{k}/wind")
+    fresh_wind = _phase_start(fresh, f"throw{k}/{phase}")
     first = _sample_index(fresh.plan, fresh_wind)
     tracks = {}
     for side in SIDES:
@@ -398,8 +401,13 @@ def _spliced(
         n = min(len(later), round(_BLEND_S * rate))
         ease = 1.0 - min_jerk(np.linspace(0.0, 1.0, n))
         later[:n] += ease[:, None] * (a.position[at] - b.position[first])
+        t = np.arange(len(keep) + len(later)) / rate
+        if back_from is None:
+            # The kept samples keep their own times (a plan's clock is not exactly k / rate),
+            # so the spliced plan commands, bit for bit, what ran before the splice.
+            t[:at] = a.t[:at]
         tracks[side] = ArmTrack(
-            np.arange(len(keep) + len(later)) / rate,
+            t,
             np.concatenate([a.position[keep], later]),
             np.concatenate([a.orientation[keep], b.orientation[first:]]),
             np.concatenate([a.gripper[keep], b.gripper[first:]]),
@@ -592,6 +600,8 @@ class LightKnotResult:
         stitch_pos, stitch_quat: the episode's tissue pose.
         rewinds: per throw, how often the expert unwound and wound it again
             (:func:`tie_scripted`'s ``rewinds``).
+        tries: per throw, the tries the looking-ahead expert made
+            (:func:`surgsim.tasks.lookahead.tie_with_lookahead`); empty for the others.
     """
 
     demonstration: Demonstration
@@ -604,6 +614,7 @@ class LightKnotResult:
     stitch_pos: tuple[float, float, float]
     stitch_quat: tuple[float, float, float, float]
     rewinds: tuple[int, ...] = ()
+    tries: tuple[int, ...] = ()
 
     @property
     def success(self) -> bool:
@@ -621,6 +632,7 @@ class LightKnotResult:
             "success": self.success,
             "slip_mm": self.slip_mm,
             "rewinds": list(self.rewinds),
+            "tries": list(self.tries),
             "unstable": ex.unstable,
             "max_stretch": ex.max_stretch,
             "sim_seconds": float(self.demonstration.arms["left"].t[-1]),
@@ -638,6 +650,7 @@ def tie_light_knot(
     closed_loop: bool = False,
     rewinds: int = 0,
     reseed: bool = False,
+    tries: int = 1,
     progress: bool | None = None,
     config: LightConfig | None = None,
 ) -> LightKnotResult:
@@ -648,17 +661,37 @@ def tie_light_knot(
     for 1 s, the knot is read (:func:`surgsim.scoring.score_knot`) and, with ``pull_test``, its
     ends are pulled apart at 1 N (:func:`surgsim.scoring.score_suture`). ``closed_loop``
     aims each wind at the long end seen as it begins, and ``rewinds`` > 0 lets the expert
-    unwind and wind again a throw that has not caught (:func:`tie_scripted`). ``config``
+    unwind and wind again a throw that has not caught (:func:`tie_scripted`). ``tries`` > 1
+    lets the expert look ahead in the simulator and try each throw again until it reads as it
+    should (:func:`surgsim.tasks.lookahead.tie_with_lookahead`). ``config``
     gives the scene instead (e.g. an eval episode's,
     :func:`surgsim.evaluation.backends.light_config`); ``seed`` still seeds the plan.
     """
     from surgsim.scoring import SecurityConfig, score_suture
 
+    if tries != 1 and (closed_loop or rewinds or reseed):
+        raise SurgsimError(
+            f"tie_light_knot: tries {tries} looks ahead; it does not combine with closed_loop, "
+            "rewinds or reseed"
+        )
     base = dataclasses.replace(params or KnotParams(), seed=seed)
     scene = LightScene(varied_config(seed, vary) if config is None else config)
-    knot, result = tie_scripted(
-        scene, base, closed_loop=closed_loop, rewinds=rewinds, reseed=reseed, progress=progress
-    )
+    used: tuple[int, ...] = ()
+    if tries != 1:
+        from surgsim.tasks.lookahead import tie_with_lookahead
+
+        knot, result, used = tie_with_lookahead(
+            scene, base, tries=tries, pull_test=pull_test, progress=progress
+        )
+    else:
+        knot, result = tie_scripted(
+            scene,
+            base,
+            closed_loop=closed_loop,
+            rewinds=rewinds,
+            reseed=reseed,
+            progress=progress,
+        )
     m, d = scene.model, scene.data
     if not result.unstable:
         open_jaws(scene)  # no grasp takes the pull
@@ -686,6 +719,7 @@ def tie_light_knot(
         rewinds=tuple(
             sum(p.name == f"throw{k}/unwind" for p in knot.phases) for k in range(len(base.throws))
         ),
+        tries=used,
     )
 
 
@@ -718,9 +752,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--reseed", action="store_true", help="each re-wind draws new tremor and timing"
     )
+    parser.add_argument(
+        "--tries",
+        type=int,
+        default=1,
+        help="look ahead: most tries per throw, each from the moment before it (1: open loop)",
+    )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
-    for name, least in (("rewinds", 0), ("workers", 1)):
+    if args.tries > 1 and (args.closed_loop or args.rewinds or args.reseed):
+        parser.error("--tries: does not combine with --closed-loop, --rewinds or --reseed")
+    for name, least in (("rewinds", 0), ("workers", 1), ("tries", 1)):
         if getattr(args, name) < least:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     throws = tuple(t for t in args.throws.split(",") if t)
@@ -733,6 +775,7 @@ def main(argv: list[str] | None = None) -> int:
         closed_loop=args.closed_loop,
         rewinds=args.rewinds,
         reseed=args.reseed,
+        tries=args.tries,
         progress=False,
     )
     seeds = range(args.first, args.first + args.seeds)

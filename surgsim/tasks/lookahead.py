@@ -1,0 +1,174 @@
+"""A scripted expert that looks ahead in the simulator: each throw is tried, and tried again
+with other human-like variation until it reads as it should.
+
+The open-loop expert (:func:`surgsim.tasks.mocap.tie_scripted`) ties the square knot on most
+seeds, and which throws fail is decided by details at the scale of its tremor (README,
+"Suture, grasping and the scripted knot"). So, as demonstrations are often made by keeping
+the successful ones, this expert keeps the successful throws: it saves the scene's moment
+before each throw (:meth:`surgsim.sim.light.LightScene.checkpoint`), runs the throw, reads
+it, and where it has not caught returns to that moment and runs the throw again with the
+plan's tremor and timing drawn anew. The plan it returns is what the kept tries commanded,
+one after the other, so that plan run open loop from the start state ties the same knot
+step for step (``tests/test_lookahead.py``). It uses the simulator as its model, which a
+learned policy does not: its figures are an expert's, not a policy's.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from surgsim.errors import SurgsimError
+from surgsim.sim.light import LightScene
+from surgsim.tasks.mocap import (
+    STRAND_OFFSET,
+    TAIL_OFFSET,
+    ExecutionResult,
+    _checked_name,
+    _joined,
+    _phase_start,
+    _plan_inputs,
+    _reads,
+    _sample_index,
+    _scene_params,
+    _spliced,
+    execute_plan,
+    open_jaws,
+    rest,
+)
+from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
+
+__all__ = ["final_reading", "tie_with_lookahead"]
+
+#: How long the thread settles with the jaws open before the final reading (s), as in
+#: :func:`surgsim.tasks.mocap.tie_light_knot`.
+SETTLE_S = 1.0
+
+
+def _first_phase(knot: ScriptedKnot, k: int) -> str:
+    """Name (after ``throw{k}/``) of throw ``k``'s first phase."""
+    name = next(p.name for p in knot.phases if p.name.startswith(f"throw{k}/"))
+    return name.split("/", 1)[1]
+
+
+def final_reading(scene: LightScene, target: str, pull_test: bool) -> bool:
+    """Whether the knot, once the jaws open and the thread settles for :data:`SETTLE_S`, reads
+    as ``target`` (and holds the pull test, with ``pull_test``). The scene is returned to its
+    moment before the jaws opened."""
+    from surgsim.scoring import SecurityConfig, score_suture
+
+    saved = scene.checkpoint()
+    try:
+        open_jaws(scene)
+        rest(scene, SETTLE_S)
+        if not np.all(np.isfinite(scene.thread_points())):
+            return False
+        score = score_suture(
+            scene.model,
+            scene.data,
+            scene.suture,
+            security=SecurityConfig() if pull_test else None,
+        )
+        sec = score.security
+        return score.knot.name == target and (sec is None or bool(sec.held))
+    except SurgsimError:  # no projection reads it
+        return False
+    finally:
+        scene.restore(saved)
+
+
+def tie_with_lookahead(
+    scene: LightScene,
+    params: KnotParams | None = None,
+    *,
+    tries: int = 4,
+    pull_test: bool = True,
+    progress: bool | None = None,
+) -> tuple[ScriptedKnot, ExecutionResult, tuple[int, ...]]:
+    """Run the scripted knot in ``scene`` from its start state, each throw tried up to
+    ``tries`` times.
+
+    A throw is tried from the moment before its first phase to its end. A half throw that is
+    not the last is kept where the thread between the jaws reads as it should by then
+    (:func:`surgsim.tasks.mocap.between_jaws`: a half knot after the first); the last throw
+    is kept where the whole knot reads as the target after the jaws open and the thread
+    settles (:func:`final_reading`, with the pull test when ``pull_test``). Other throws are
+    kept as they come. Each new try draws the plan's tremor and timing from the wind on anew
+    (a seed from the plan's seed, the throw and the try) and eases from the kept plan onto it
+    over :data:`surgsim.tasks.mocap._BLEND_S`. Where every try of a throw fails, the last is
+    kept and the expert goes on: it does not go back to an earlier throw.
+
+    Args:
+        scene: the light scene in its start state.
+        params: knot parameters (their stitch pose is replaced by the scene's).
+        tries: most tries per throw (1: the open-loop expert).
+        pull_test: make the pull test part of the last throw's check.
+        progress: show a tqdm bar per piece of the plan run.
+
+    Returns:
+        The plan of the kept tries (a demonstration: run open loop from the start state it
+        ties the same knot), what running it did (steps, grasp log, slip and stretch of the
+        kept tries; ``wall_s`` counts every try), and the tries each throw took.
+
+    Raises:
+        SurgsimError: for ``tries`` < 1.
+    """
+    if not isinstance(tries, int) or tries < 1:
+        raise SurgsimError(f"tie_with_lookahead: tries {tries!r}, expected an integer >= 1")
+    base = _scene_params(scene, params)
+    inputs = _plan_inputs(scene, STRAND_OFFSET, TAIL_OFFSET)
+    knot = scripted_knot(base, **inputs)
+    run, phases, offset = knot.plan, list(knot.phases), 0.0
+    parts: list[ExecutionResult] = []
+    wasted = 0.0  # wall time of tries thrown away (s)
+    since = 0.0
+    used: list[int] = []
+
+    def upto(t: float) -> bool:
+        nonlocal since
+        parts.append(execute_plan(scene, run, since=since, until=t, progress=progress))
+        since = t
+        return not parts[-1].unstable
+
+    def result() -> ExecutionResult:
+        joined = _joined(parts)
+        return dataclasses.replace(joined, wall_s=joined.wall_s + wasted)
+
+    def cut_before(k: int) -> tuple[str, int, float]:
+        """Throw ``k``'s first phase, its first sample in ``run`` and the plan time two
+        samples before: every physics step up to there (rounded to the timestep) follows
+        samples that every try shares, so the kept plan replays to the very state there."""
+        first = _first_phase(knot, k)
+        at = _sample_index(run, _phase_start(knot, f"throw{k}/{first}") + offset)
+        return first, at, (at - 2) / run.rate_hz
+
+    n = len(base.throws)
+    for k in range(n):
+        first, at, cut = cut_before(k)
+        if since < cut and not upto(cut):  # after throw k - 1 the run stands at ``cut``
+            return ScriptedKnot(run, tuple(phases), base), result(), tuple(used)
+        saved, kept_parts = scene.checkpoint(), len(parts)
+        name = target_name(base) if k == n - 1 else _checked_name(base, k)
+        for attempt in range(tries):
+            if attempt:
+                wasted += sum(p.wall_s for p in parts[kept_parts:])
+                del parts[kept_parts:]
+                scene.restore(saved)
+                since = cut
+                seed = int(np.random.SeedSequence([base.seed, k, attempt]).generate_state(1)[0])
+                knot = scripted_knot(dataclasses.replace(base, seed=seed), **inputs)
+                run, phases, offset = _spliced(run, phases, knot, k, at, phase=first)
+            end = cut_before(k + 1)[2] if k + 1 < n else float(run.arms["left"].t[-1])
+            if not upto(end):
+                return ScriptedKnot(run, tuple(phases), base), result(), (*used, attempt + 1)
+            if name is None:
+                ok = True
+            elif k == n - 1:
+                ok = final_reading(scene, name, pull_test)
+            else:
+                ok = _reads(scene, name)
+            if ok or attempt == tries - 1:
+                used.append(attempt + 1)
+                break
+    return ScriptedKnot(run, tuple(phases), base), result(), tuple(used)

@@ -1,0 +1,58 @@
+"""The looking-ahead expert: a rejected try is undone, and the plan it keeps replays to the
+very state it reached."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import surgsim.tasks.lookahead as lookahead
+from surgsim.errors import SurgsimError
+from surgsim.sim.light import LightScene
+from surgsim.tasks.mocap import execute_plan, tie_light_knot, varied_config
+from surgsim.tasks.scripted import KnotParams
+
+# A fast square knot: what is checked here is the bookkeeping, not the knot.
+_PARAMS = KnotParams(speed=3.0, seed=5)
+
+
+@pytest.mark.slow
+def test_a_rejected_try_is_undone_and_the_kept_plan_replays_exactly(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    calls: list[str] = []
+
+    def reject_first(scene: LightScene, name: str, *args: object) -> bool:
+        calls.append(name)
+        return calls.count(name) > 1  # each throw's first try "fails", its second is kept
+
+    monkeypatch.setattr(lookahead, "_reads", reject_first)
+    monkeypatch.setattr(lookahead, "final_reading", reject_first)
+    scene = LightScene(varied_config(2))
+    knot, result, used = lookahead.tie_with_lookahead(scene, _PARAMS, tries=3, progress=False)
+    assert used == (2, 2) and calls == ["half knot"] * 2 + ["square"] * 2
+    assert not result.unstable
+    end = scene.thread_points().copy()
+
+    # The kept plan differs from the open-loop one from the throw on (new tremor and timing).
+    scene.reset()
+    first_try, _, once = lookahead.tie_with_lookahead(scene, _PARAMS, tries=1, progress=False)
+    assert once == (1, 1)
+    n = min(len(first_try.plan.arms["right"].t), len(knot.plan.arms["right"].t))
+    gap = np.abs(first_try.plan.arms["right"].position[:n] - knot.plan.arms["right"].position[:n])
+    assert gap.max() > 1e-4
+
+    # Run open loop from the start state, the kept plan reaches the same state.
+    scene.reset()
+    replay = execute_plan(scene, knot.plan, progress=False)
+    assert replay.steps == result.steps
+    assert replay.grasp_log == result.grasp_log
+    np.testing.assert_allclose(scene.thread_points(), end, rtol=0, atol=1e-9)
+
+
+def test_bad_tries_raise() -> None:
+    scene = LightScene(varied_config(0))
+    with pytest.raises(SurgsimError, match="tries 0"):
+        lookahead.tie_with_lookahead(scene, _PARAMS, tries=0)
+    with pytest.raises(SurgsimError, match="does not combine"):
+        tie_light_knot(0, _PARAMS, tries=2, rewinds=1)
