@@ -16,7 +16,7 @@ from surgsim.scoring import score_knot
 from surgsim.scoring.curves import open_thread, torus_knot
 from surgsim.scoring.loop import LoopSpec, measure_loop, tightness
 from surgsim.scoring.safety import ForceProbe, PortProbe, SafetyMonitor
-from surgsim.scoring.security import SecurityConfig, measure_security
+from surgsim.scoring.security import SecurityConfig, measure_security, still_tied
 
 RADIUS = 0.0005  # m, thread radius
 CONTACT = 2.6 * RADIUS
@@ -357,3 +357,25 @@ def test_port_probe_offset_and_wall_force() -> None:
         )
     with pytest.raises(SurgsimError, match=r"ports\[0\]\.port_site: no site named 'x'"):
         SafetyMonitor(model, tissue=ForceProbe("t"), ports=(PortProbe("p", "x", ("top", "end")),))
+
+
+@pytest.mark.parametrize(
+    ("before", "after", "tied"),
+    [
+        ("3_1#3_1*", "3_1#3_1*", True),
+        ("3_1#3_1*", "3_1*#3_1", True),  # the order of the summands does not matter
+        ("3_1#3_1*", "3_1#3_1*#3_1*", True),  # the pull tied another knot elsewhere
+        ("3_1#3_1*", "3_1", False),  # a throw came undone
+        ("3_1#3_1*", "3_1#3_1", False),  # the square turned granny: a summand's mirror
+        ("3_1#3_1*", "0_1", False),
+        ("3_1*", "3_1*", True),
+        ("3_1*", "3_1", False),
+        ("3_1", "unknown", False),  # what cannot be named is not taken as tied
+        ("0_1", "0_1", False),  # no knot to begin with
+        (None, "3_1", False),
+    ],
+)
+def test_still_tied_asks_for_every_summand_read_before(
+    before: str | None, after: str, tied: bool
+) -> None:
+    assert still_tied(before, after) is tied

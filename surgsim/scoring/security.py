@@ -8,15 +8,20 @@ is never skipped. The ramp cinches a loose knot down (the loop shrinks: ``cinch`
 the slip is the change of the loop length (:mod:`.loop`) while the full force holds:
 positive when thread runs through the knot and the loop opens. The knot held when it is
 still there at the end, slipped at most ``slip_tolerance``, and (when topology is
-checked) kept a knot type other than the unknot.
+checked) is still tied: the type read at the end has every prime summand of the type read
+before (:func:`still_tied`). A knot the pull adds elsewhere on the thread does not undo the
+one tied: pulling the needle's end of a square knot's free long end sometimes draws it
+through a fold of that free part, and the thread then reads ``3_1#3_1*#3_1*`` with the square
+knot at the bite unmoved (0.02 mm of slip, measured).
 
 The test runs on a copy of ``data`` unless ``in_place`` is set.
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -26,7 +31,13 @@ from surgsim.errors import SurgsimError
 from surgsim.scoring.knot import KnotScoreConfig, score_knot
 from surgsim.scoring.loop import LoopSpec, measure_loop
 
-__all__ = ["SecurityConfig", "SecurityReport", "measure_security", "resolve_bodies"]
+__all__ = [
+    "SecurityConfig",
+    "SecurityReport",
+    "measure_security",
+    "resolve_bodies",
+    "still_tied",
+]
 
 
 @dataclass(frozen=True)
@@ -68,7 +79,7 @@ class SecurityReport:
 
     Attributes:
         held: the knot is still there, slipped at most the tolerance at full force, and
-            (if checked) kept its type.
+            (if checked) is still tied (:func:`still_tied`).
         slip: loop length at the end of the hold minus at its start (full force); NaN
             when there is no knot at either time.
         cinch: loop length at full force minus before the pull (NaN when the strands did
@@ -115,6 +126,18 @@ def resolve_bodies(model: mujoco.MjModel, bodies: Sequence[int | str], arg: str)
                 f"{arg}: expected body names or ids in [0, {model.nbody}), got {b!r}"
             )
     return np.asarray(out, dtype=np.int64)
+
+
+def still_tied(before: str | None, after: str | None) -> bool:
+    """Whether the knot read ``before`` the pull is still tied in the one read ``after`` it
+    (Rolfsen types as :func:`surgsim.scoring.score_knot` writes them, composites joined by
+    ``#``): ``after`` is a knot (not the unknot, not ``unknown``) with every prime summand of
+    ``before``, mirrors told apart, as often. ``3_1#3_1*`` is still tied in
+    ``3_1#3_1*#3_1*``, not in ``3_1`` or ``3_1#3_1``."""
+    if before is None or after is None or after in ("0_1", "unknown") or before == "0_1":
+        return False
+    have = Counter(after.split("#"))
+    return all(have[k] >= n for k, n in Counter(before.split("#")).items())
 
 
 def _ramp(t: float, ramp_time: float) -> float:
@@ -221,7 +244,16 @@ def measure_security(
     slip = after.length - at_full.length
     held = bool(after.found and at_full.found and slip <= cfg.slip_tolerance)
     if cfg.check_topology:
-        held = held and knot_after == knot_before and knot_after != "0_1"
+        if not still_tied(knot_before, knot_after) and not cfg.knot.use_topoly:
+            # The built-in invariants name knots up to the square and granny, so a knot the
+            # pull added reads ``unknown``: read both again with topoly's HOMFLY-PT.
+            full = replace(cfg.knot, use_topoly=True)
+            try:
+                knot_before = score_knot(start, config=full).knot_type
+                knot_after = score_knot(end_pts, config=full).knot_type
+            except SurgsimError:
+                pass  # no projection reads them: the quick readings stand
+        held = held and still_tied(knot_before, knot_after)
     return SecurityReport(
         held=held,
         slip=slip,
