@@ -67,8 +67,15 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
     demos = args.work / "demos"
     wanted = list(range(args.first, args.first + args.episodes))
     have: dict[int, dict] = {}
+    # Recordings of the looking-ahead expert go to their own folders; only those of the same
+    # expert are reused.
+    suffix = f"_tries{args.tries}" if args.tries > 1 else ""
+    tries = ["--tries", str(args.tries)] if args.tries > 1 else []
     if args.reuse:
-        for path in sorted(demos.glob("**/record.json")):
+        for path in sorted(demos.glob("seeds_*/record.json")):
+            name = path.parent.name
+            if (suffix and not name.endswith(suffix)) or (not suffix and "_tries" in name):
+                continue
             for e in json.loads(path.read_text())["per_episode"]:
                 if e["seed"] in wanted and Path(e["file"]).is_file():
                     have[e["seed"]] = e
@@ -76,7 +83,8 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
             seeds = sorted(e["seed"] for e in have.values() if str(Path(e["file"]).parent) == path)
             log.append(
                 f"surgsim record --scene light --episodes {seeds[-1] - seeds[0] + 1} --seed "
-                f"{seeds[0]} --out {path} --no-progress --force  # (an earlier run; reused)"
+                f"{seeds[0]} --out {path} {' '.join([*tries, ''])}--no-progress --force"
+                "  # (an earlier run; reused)"
             )
     missing = [seed for seed in wanted if seed not in have]
     runs: list[list[int]] = []
@@ -86,10 +94,10 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
         else:
             runs.append([seed])
     for run in runs:
-        out = demos / f"seeds_{run[0]:04d}_{run[-1]:04d}"
+        out = demos / f"seeds_{run[0]:04d}_{run[-1]:04d}{suffix}"
         _surgsim(
             ["record", "--scene", "light", "--episodes", str(len(run)), "--seed", str(run[0]),
-             "--out", str(out), "--no-progress", "--force"],
+             "--out", str(out), *tries, "--no-progress", "--force"],
             log, capture=False,
         )  # fmt: skip
         for e in json.loads((out / "record.json").read_text())["per_episode"]:
@@ -194,6 +202,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--work", type=Path, default=Path("out/knot_skill"), help="work folder")
     parser.add_argument("--config", type=Path, default=None, help="LearningConfig JSON")
     parser.add_argument(
+        "--tries",
+        type=int,
+        default=1,
+        help="record with the looking-ahead expert, each throw tried up to this many times (1)",
+    )
+    parser.add_argument(
         "--reuse",
         action="store_true",
         help="reuse what WORK holds from an earlier run (recordings, checks, evaluations)",
@@ -217,8 +231,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-seed", type=int, default=0, help="eval seed (0)")
     parser.add_argument("--force", action="store_true", help="overwrite OUT and WORK")
     args = parser.parse_args(argv)
-    if args.episodes < 1 or args.first < 0:
-        parser.error("--episodes must be >= 1 and --first >= 0")
+    if args.episodes < 1 or args.first < 0 or args.tries < 1:
+        parser.error("--episodes and --tries must be >= 1 and --first >= 0")
     for folder in (args.out, args.work):
         if folder.exists() and any(folder.iterdir()) and not (args.force or args.reuse):
             parser.error(f"{folder} exists and is not empty; pass --force to overwrite")
@@ -301,8 +315,14 @@ def _write_readme(
         "```",
         "",
         f"- Recorded: {summary['episodes']} scripted ties in the light scene, seeds {seeds} "
-        f"(tissue yaw +-25 deg and position +-5 mm, tremor and timing drawn per seed); read: "
-        f"{knots}; {summary['successes']} square and held.",
+        f"(tissue yaw +-25 deg and position +-5 mm, tremor and timing drawn per seed"
+        + (
+            f"; the expert tried each throw up to {args.tries} times in the simulator and kept "
+            "the first that read right, `surgsim.tasks.lookahead`"
+            if args.tries > 1
+            else ""
+        )
+        + f"); read: {knots}; {summary['successes']} square and held.",
         f"- Learned from those {len(good)} (seeds {', '.join(str(e['seed']) for e in good)}) "
         f"with `surgsim learn` ({'default LearningConfig' if args.config is None else args.config}"
         f"); the policy replays the sequence of seed {ref['seed']}, whose plan is "
