@@ -9,7 +9,7 @@ import pytest
 import surgsim.tasks.lookahead as lookahead
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import LightScene
-from surgsim.tasks.mocap import execute_plan, tie_light_knot, varied_config
+from surgsim.tasks.mocap import execute_plan, light_knot_plan, tie_light_knot, varied_config
 from surgsim.tasks.scripted import KnotParams
 
 # A fast square knot: what is checked here is the bookkeeping, not the knot.
@@ -34,13 +34,17 @@ def test_a_rejected_try_is_undone_and_the_kept_plan_replays_exactly(
     assert not result.unstable
     end = scene.thread_points().copy()
 
-    # The kept plan differs from the open-loop one from the throw on (new tremor and timing).
+    # The kept plan differs from the open-loop one from the first throw on (new tremor and
+    # timing), and is the same before it.
     scene.reset()
-    first_try, _, once = lookahead.tie_with_lookahead(scene, _PARAMS, tries=1, progress=False)
-    assert once == (1, 1)
-    n = min(len(first_try.plan.arms["right"].t), len(knot.plan.arms["right"].t))
-    gap = np.abs(first_try.plan.arms["right"].position[:n] - knot.plan.arms["right"].position[:n])
-    assert gap.max() > 1e-4
+    open_loop = light_knot_plan(scene, _PARAMS).plan.arms["right"]
+    kept = knot.plan.arms["right"]
+    lift = next(p.start for p in knot.phases if p.name == "throw0/lift")
+    before = int(np.searchsorted(kept.t, lift)) - 2
+    assert np.array_equal(kept.t[:before], open_loop.t[:before])
+    assert np.array_equal(kept.position[:before], open_loop.position[:before])
+    n = min(len(open_loop.t), len(kept.t))
+    assert np.abs(open_loop.position[:n] - kept.position[:n]).max() > 1e-4
 
     # Run open loop from the start state, the kept plan reaches the same state.
     scene.reset()
