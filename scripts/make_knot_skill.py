@@ -231,8 +231,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-seed", type=int, default=0, help="eval seed (0)")
     parser.add_argument("--force", action="store_true", help="overwrite OUT and WORK")
     args = parser.parse_args(argv)
-    if args.episodes < 1 or args.first < 0 or args.tries < 1:
-        parser.error("--episodes and --tries must be >= 1 and --first >= 0")
+    for name, least in (("episodes", 1), ("tries", 1), ("first", 0)):
+        if getattr(args, name) < least:
+            parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     for folder in (args.out, args.work):
         if folder.exists() and any(folder.iterdir()) and not (args.force or args.reuse):
             parser.error(f"{folder} exists and is not empty; pass --force to overwrite")

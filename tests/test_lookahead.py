@@ -3,6 +3,9 @@ very state it reached."""
 
 from __future__ import annotations
 
+import dataclasses
+
+import mujoco
 import numpy as np
 import pytest
 
@@ -14,6 +17,14 @@ from surgsim.tasks.scripted import KnotParams
 
 # A fast square knot: what is checked here is the bookkeeping, not the knot.
 _PARAMS = KnotParams(speed=3.0, seed=5)
+
+
+def _state(scene: LightScene) -> np.ndarray:
+    """The scene's whole integration state (positions, velocities, warm start, mocap, ...)."""
+    kind = mujoco.mjtState.mjSTATE_INTEGRATION
+    out = np.empty(mujoco.mj_stateSize(scene.model, kind))
+    mujoco.mj_getState(scene.model, scene.data, out, kind)
+    return out
 
 
 @pytest.mark.slow
@@ -32,7 +43,7 @@ def test_a_rejected_try_is_undone_and_the_kept_plan_replays_exactly(
     knot, result, used = lookahead.tie_with_lookahead(scene, _PARAMS, tries=3, progress=False)
     assert used == (2, 2) and calls == ["half knot"] * 2 + ["square"] * 2
     assert not result.unstable
-    end = scene.thread_points().copy()
+    end = _state(scene)
 
     # The kept plan differs from the open-loop one from the first throw on (new tremor and
     # timing), and is the same before it.
@@ -51,7 +62,7 @@ def test_a_rejected_try_is_undone_and_the_kept_plan_replays_exactly(
     replay = execute_plan(scene, knot.plan, progress=False)
     assert replay.steps == result.steps
     assert replay.grasp_log == result.grasp_log
-    np.testing.assert_allclose(scene.thread_points(), end, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(_state(scene), end)  # bit for bit
 
 
 def test_bad_tries_raise() -> None:
@@ -60,3 +71,8 @@ def test_bad_tries_raise() -> None:
         lookahead.tie_with_lookahead(scene, _PARAMS, tries=0)
     with pytest.raises(SurgsimError, match="does not combine"):
         tie_light_knot(0, _PARAMS, tries=2, rewinds=1)
+    with pytest.raises(SurgsimError, match="tries 0"):
+        tie_light_knot(0, _PARAMS, tries=0, rewinds=1)
+    slow = LightScene(dataclasses.replace(varied_config(0), timestep=0.005))
+    with pytest.raises(SurgsimError, match="plan rate below"):
+        lookahead.tie_with_lookahead(slow, dataclasses.replace(_PARAMS, rate_hz=400.0), tries=2)

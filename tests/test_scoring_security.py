@@ -379,3 +379,41 @@ def test_still_tied_asks_for_every_summand_read_before(
     before: str | None, after: str, tied: bool
 ) -> None:
     assert still_tied(before, after) is tied
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("topoly_fails", [False, True])
+def test_a_quick_reading_that_cannot_name_the_end_is_read_again_with_topoly(
+    monkeypatch: pytest.MonkeyPatch, topoly_fails: bool
+) -> None:
+    """The built-in reading names knots up to the square and granny: where it reads the end
+    ``unknown``, topoly reads both ends of the test again (here a stand-in that sees another
+    knot tied beside the trefoil); where topoly fails, the quick readings stand."""
+    import dataclasses
+
+    import surgsim.scoring.security as security
+
+    real = security.score_knot
+
+    def reading(points: np.ndarray, config: object = None) -> object:
+        report = real(points, config=dataclasses.replace(config, use_topoly=False))
+        if not config.use_topoly:
+            quick.append(report.knot_type)
+            return report if len(quick) == 1 else dataclasses.replace(report, knot_type="unknown")
+        if topoly_fails:
+            raise RuntimeError("topoly: too many crossings")
+        full.append(report.knot_type)
+        return report if len(full) == 1 else dataclasses.replace(report, knot_type="3_1*#3_1")
+
+    quick: list[str] = []
+    full: list[str] = []
+    monkeypatch.setattr(security, "score_knot", reading)
+    model, data, bodies, bite = build(tied_thread(knotted=True))
+    report = measure_security(model, data, bodies, LoopSpec(bite=bite, contact_distance=CONTACT))
+    assert quick == ["3_1*", "3_1*"]  # the quick reading saw the trefoil both times
+    if topoly_fails:
+        assert (report.knot_before, report.knot_after) == ("3_1*", "unknown")
+        assert not report.held
+    else:
+        assert (report.knot_before, report.knot_after) == ("3_1*", "3_1*#3_1")
+        assert report.held

@@ -8,11 +8,11 @@ is never skipped. The ramp cinches a loose knot down (the loop shrinks: ``cinch`
 the slip is the change of the loop length (:mod:`.loop`) while the full force holds:
 positive when thread runs through the knot and the loop opens. The knot held when it is
 still there at the end, slipped at most ``slip_tolerance``, and (when topology is
-checked) is still tied: the type read at the end has every prime summand of the type read
-before (:func:`still_tied`). A knot the pull adds elsewhere on the thread does not undo the
-one tied: pulling the needle's end of a square knot's free long end sometimes draws it
-through a fold of that free part, and the thread then reads ``3_1#3_1*#3_1*`` with the square
-knot at the bite unmoved (0.02 mm of slip, measured).
+checked) is still tied: the type read at the end is the one read before (not the unknot),
+or has every prime summand of it (:func:`still_tied`). A knot the pull adds elsewhere on the
+thread does not undo the one tied: pulling the needle's end of a square knot's free long end
+sometimes draws it through a fold of that free part, and the thread then reads
+``3_1#3_1*#3_1*`` with the square knot at the bite unmoved (0.02 mm of slip, measured).
 
 The test runs on a copy of ``data`` unless ``in_place`` is set.
 """
@@ -88,7 +88,8 @@ class SecurityReport:
         loop_loaded: loop length when the force reached full.
         loop_after: loop length at the end (NaN: the knot came undone).
         knot_before: knot type before the pull (``None`` when topology is not checked).
-        knot_after: knot type at the end.
+        knot_after: knot type at the end. Where the quick readings (``config.knot`` without
+            topoly) differ and the knot otherwise held, both are topoly's readings.
         diverged: the simulation produced non-finite positions.
         duration: simulated time of the test.
     """
@@ -244,16 +245,20 @@ def measure_security(
     slip = after.length - at_full.length
     held = bool(after.found and at_full.found and slip <= cfg.slip_tolerance)
     if cfg.check_topology:
-        if not still_tied(knot_before, knot_after) and not cfg.knot.use_topoly:
+        same = knot_after == knot_before and knot_after != "0_1"
+        if held and not same and not cfg.knot.use_topoly:
             # The built-in invariants name knots up to the square and granny, so a knot the
             # pull added reads ``unknown``: read both again with topoly's HOMFLY-PT.
             full = replace(cfg.knot, use_topoly=True)
             try:
-                knot_before = score_knot(start, config=full).knot_type
-                knot_after = score_knot(end_pts, config=full).knot_type
-            except SurgsimError:
-                pass  # no projection reads them: the quick readings stand
-        held = held and still_tied(knot_before, knot_after)
+                reread = (
+                    score_knot(start, config=full).knot_type,
+                    score_knot(end_pts, config=full).knot_type,
+                )
+            except Exception:  # topoly raises its own errors: the quick readings stand
+                reread = (knot_before, knot_after)
+            knot_before, knot_after = reread
+        held = held and (same or still_tied(knot_before, knot_after))
     return SecurityReport(
         held=held,
         slip=slip,

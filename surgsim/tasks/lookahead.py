@@ -93,11 +93,14 @@ def tie_with_lookahead(
     not the last is kept where the thread between the jaws reads as it should by then
     (:func:`surgsim.tasks.mocap.between_jaws`: a half knot after the first); the last throw
     is kept where the whole knot reads as the target after the jaws open and the thread
-    settles (:func:`final_reading`, with the pull test when ``pull_test``). Other throws are
-    kept as they come. Each new try draws the plan's tremor and timing from the wind on anew
-    (a seed from the plan's seed, the throw and the try) and eases from the kept plan onto it
-    over :data:`surgsim.tasks.mocap._BLEND_S`. Where every try of a throw fails, the last is
-    kept and the expert goes on: it does not go back to an earlier throw.
+    settles (:func:`final_reading`, with the pull test when ``pull_test``). Throws whose
+    reading between the jaws has not been checked against outcomes (any but a first half
+    throw and a square knot's second, :func:`surgsim.tasks.mocap._checked_name`) are kept as
+    they come. Each new try draws the plan's tremor and timing anew from the throw's first
+    phase on (a seed from the plan's seed, the throw and the try) and eases from the kept plan
+    onto it over :data:`surgsim.tasks.mocap._BLEND_S`. A try whose physics blows up is tried
+    again too. The last try is kept whatever it reads, and the expert goes on: it does not go
+    back to an earlier throw.
 
     Args:
         scene: the light scene in its start state.
@@ -108,20 +111,26 @@ def tie_with_lookahead(
 
     Returns:
         The plan of the kept tries (a demonstration: run open loop from the start state it
-        ties the same knot), what running it did (steps, grasp log, slip and stretch of the
-        kept tries; ``wall_s`` counts every try), and the tries each throw took.
+        ties the same knot), what running it did (steps, wall time, grasp log, slip and
+        stretch of the kept tries only), and the tries each throw took.
 
     Raises:
-        SurgsimError: for ``tries`` < 1.
+        SurgsimError: for ``tries`` < 1, or a timestep of two plan samples or more.
     """
     if not isinstance(tries, int) or tries < 1:
         raise SurgsimError(f"tie_with_lookahead: tries {tries!r}, expected an integer >= 1")
     base = _scene_params(scene, params)
+    if scene.model.opt.timestep >= 2.0 / base.rate_hz:
+        # The cut two samples before a throw is only shared by every try when a physics
+        # step rounds to less than a sample's length.
+        raise SurgsimError(
+            f"tie_with_lookahead: timestep {scene.model.opt.timestep} s needs a plan rate below "
+            f"{2.0 / scene.model.opt.timestep:g} Hz, got rate_hz {base.rate_hz}"
+        )
     inputs = _plan_inputs(scene, STRAND_OFFSET, TAIL_OFFSET)
     knot = scripted_knot(base, **inputs)
     run, phases, offset = knot.plan, list(knot.phases), 0.0
     parts: list[ExecutionResult] = []
-    wasted = 0.0  # wall time of tries thrown away (s)
     since = 0.0
     used: list[int] = []
 
@@ -132,8 +141,7 @@ def tie_with_lookahead(
         return not parts[-1].unstable
 
     def result() -> ExecutionResult:
-        joined = _joined(parts)
-        return dataclasses.replace(joined, wall_s=joined.wall_s + wasted)
+        return _joined(parts)
 
     def cut_before(k: int) -> tuple[str, int, float]:
         """Throw ``k``'s first phase, its first sample in ``run`` and the plan time two
@@ -152,7 +160,6 @@ def tie_with_lookahead(
         name = target_name(base) if k == n - 1 else _checked_name(base, k)
         for attempt in range(tries):
             if attempt:
-                wasted += sum(p.wall_s for p in parts[kept_parts:])
                 del parts[kept_parts:]
                 scene.restore(saved)
                 since = cut
@@ -160,15 +167,19 @@ def tie_with_lookahead(
                 knot = scripted_knot(dataclasses.replace(base, seed=seed), **inputs)
                 run, phases, offset = _spliced(run, phases, knot, k, at, phase=first)
             end = cut_before(k + 1)[2] if k + 1 < n else float(run.arms["left"].t[-1])
-            if not upto(end):
+            stable = upto(end)
+            last = attempt == tries - 1
+            if not stable and last:
                 return ScriptedKnot(run, tuple(phases), base), result(), (*used, attempt + 1)
-            if name is None:
-                ok = True
+            if not stable:
+                continue  # the physics blew up: the saved moment undoes it too
+            if last or name is None:
+                ok = True  # kept whatever it reads
             elif k == n - 1:
                 ok = final_reading(scene, name, pull_test)
             else:
                 ok = _reads(scene, name)
-            if ok or attempt == tries - 1:
+            if ok:
                 used.append(attempt + 1)
                 break
     return ScriptedKnot(run, tuple(phases), base), result(), tuple(used)

@@ -413,6 +413,12 @@ def _spliced(
             np.concatenate([a.gripper[keep], b.gripper[first:]]),
         )
     offset = (len(keep) - first) / rate
+    if back_from is None:
+        # ``run``'s own phase of that name and those after it are replaced, even the sliver
+        # of it that may start just before sample ``at``.
+        name = f"throw{k}/{phase}"
+        mine = [i for i, p in enumerate(phases) if p.name == name]
+        phases = phases[: mine[-1]] if mine else phases
     # Where run's phases stop: the turn of an unwind, or the re-made wind's start.
     t_turn = min((at if back_from is None else back_from) / rate, fresh_wind + offset)
     out = [Phase(p.name, p.start, min(p.end, t_turn)) for p in phases if p.start < t_turn - 1e-9]
@@ -669,6 +675,8 @@ def tie_light_knot(
     """
     from surgsim.scoring import SecurityConfig, score_suture
 
+    if not isinstance(tries, int) or tries < 1:
+        raise SurgsimError(f"tie_light_knot: tries {tries!r}, expected an integer >= 1")
     if tries != 1 and (closed_loop or rewinds or reseed):
         raise SurgsimError(
             f"tie_light_knot: tries {tries} looks ahead; it does not combine with closed_loop, "
