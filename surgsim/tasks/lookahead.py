@@ -22,6 +22,7 @@ import numpy as np
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import LightScene
 from surgsim.tasks.mocap import (
+    SETTLE_S,
     STRAND_OFFSET,
     TAIL_OFFSET,
     ExecutionResult,
@@ -41,10 +42,6 @@ from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, targ
 
 __all__ = ["final_reading", "tie_with_lookahead"]
 
-#: How long the thread settles with the jaws open before the final reading (s), as in
-#: :func:`surgsim.tasks.mocap.tie_light_knot`.
-SETTLE_S = 1.0
-
 
 def _first_phase(knot: ScriptedKnot, k: int) -> str:
     """Name (after ``throw{k}/``) of throw ``k``'s first phase."""
@@ -53,9 +50,10 @@ def _first_phase(knot: ScriptedKnot, k: int) -> str:
 
 
 def final_reading(scene: LightScene, target: str, pull_test: bool) -> bool:
-    """Whether the knot, once the jaws open and the thread settles for :data:`SETTLE_S`, reads
-    as ``target`` (and holds the pull test, with ``pull_test``). The scene is returned to its
-    moment before the jaws opened."""
+    """Whether the knot, once the jaws open and the thread settles (for
+    :data:`surgsim.tasks.mocap.SETTLE_S`, as :func:`surgsim.tasks.mocap.tie_light_knot` lets
+    it), reads as ``target`` (and holds the pull test, with ``pull_test``). The scene is
+    returned to its moment before the jaws opened."""
     from surgsim.scoring import SecurityConfig, score_suture
 
     saved = scene.checkpoint()
@@ -140,9 +138,6 @@ def tie_with_lookahead(
         since = t
         return not parts[-1].unstable
 
-    def result() -> ExecutionResult:
-        return _joined(parts)
-
     def cut_before(k: int) -> tuple[str, int, float]:
         """Throw ``k``'s first phase, its first sample in ``run`` and the plan time two
         samples before: every physics step up to there (rounded to the timestep) follows
@@ -155,7 +150,7 @@ def tie_with_lookahead(
     for k in range(n):
         first, at, cut = cut_before(k)
         if since < cut and not upto(cut):  # after throw k - 1 the run stands at ``cut``
-            return ScriptedKnot(run, tuple(phases), base), result(), tuple(used)
+            return ScriptedKnot(run, tuple(phases), base), _joined(parts), tuple(used)
         saved, kept_parts = scene.checkpoint(), len(parts)
         name = target_name(base) if k == n - 1 else _checked_name(base, k)
         for attempt in range(tries):
@@ -170,7 +165,7 @@ def tie_with_lookahead(
             stable = upto(end)
             last = attempt == tries - 1
             if not stable and last:
-                return ScriptedKnot(run, tuple(phases), base), result(), (*used, attempt + 1)
+                return ScriptedKnot(run, tuple(phases), base), _joined(parts), (*used, attempt + 1)
             if not stable:
                 continue  # the physics blew up: the saved moment undoes it too
             if last or name is None:
@@ -182,4 +177,4 @@ def tie_with_lookahead(
             if ok:
                 used.append(attempt + 1)
                 break
-    return ScriptedKnot(run, tuple(phases), base), result(), tuple(used)
+    return ScriptedKnot(run, tuple(phases), base), _joined(parts), tuple(used)

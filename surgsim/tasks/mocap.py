@@ -207,6 +207,9 @@ def rest(scene: LightScene, seconds: float, on_step: Callable[[int], None] | Non
         on_step(k)
 
 
+#: How long the thread settles with the jaws open after the plan, before it is read (s).
+SETTLE_S = 1.0
+
 #: Where the left hand takes the long end (thread length from the tissue exit) and the right
 #: hand the tail (thread length from its end), m.
 STRAND_OFFSET, TAIL_OFFSET = 0.050, 0.0015
@@ -664,14 +667,15 @@ def tie_light_knot(
 
     The tissue pose is drawn from ``seed`` (yaw +-25 deg, position +-5 mm) unless ``vary`` is
     false, and so is the plan's variation. After the plan the jaws open, the thread settles
-    for 1 s, the knot is read (:func:`surgsim.scoring.score_knot`) and, with ``pull_test``, its
-    ends are pulled apart at 1 N (:func:`surgsim.scoring.score_suture`). ``closed_loop``
-    aims each wind at the long end seen as it begins, and ``rewinds`` > 0 lets the expert
-    unwind and wind again a throw that has not caught (:func:`tie_scripted`). ``tries`` > 1
-    lets the expert look ahead in the simulator and try each throw again until it reads as it
-    should (:func:`surgsim.tasks.lookahead.tie_with_lookahead`). ``config``
-    gives the scene instead (e.g. an eval episode's,
-    :func:`surgsim.evaluation.backends.light_config`); ``seed`` still seeds the plan.
+    for :data:`SETTLE_S` (1 s), the knot is read (:func:`surgsim.scoring.score_knot`) and,
+    with ``pull_test``, its ends are pulled apart at 1 N
+    (:func:`surgsim.scoring.score_suture`). ``closed_loop`` aims each wind at the long end
+    seen as it begins, and ``rewinds`` > 0 lets the expert unwind and wind again a throw that
+    has not caught (:func:`tie_scripted`). ``tries`` > 1 lets the expert look ahead in the
+    simulator and try each throw again until it reads as it should
+    (:func:`surgsim.tasks.lookahead.tie_with_lookahead`). ``config`` gives the scene instead
+    (e.g. an eval episode's, :func:`surgsim.evaluation.backends.light_config`); ``seed`` still
+    seeds the plan.
     """
     from surgsim.scoring import SecurityConfig, score_suture
 
@@ -703,7 +707,7 @@ def tie_light_knot(
     m, d = scene.model, scene.data
     if not result.unstable:
         open_jaws(scene)  # no grasp takes the pull
-        rest(scene, 1.0)
+        rest(scene, SETTLE_S)
     finite = bool(np.all(np.isfinite(scene.thread_points())))
     if result.unstable or not finite:
         knot_type, name, held, slip = "unstable", "unstable", False if pull_test else None, None
