@@ -22,7 +22,6 @@ import numpy as np
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import LightScene
 from surgsim.tasks.mocap import (
-    SETTLE_S,
     STRAND_OFFSET,
     TAIL_OFFSET,
     ExecutionResult,
@@ -35,8 +34,7 @@ from surgsim.tasks.mocap import (
     _scene_params,
     _spliced,
     execute_plan,
-    open_jaws,
-    rest,
+    settle_and_score,
 )
 from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
 
@@ -50,26 +48,13 @@ def _first_phase(knot: ScriptedKnot, k: int) -> str:
 
 
 def final_reading(scene: LightScene, target: str, pull_test: bool) -> bool:
-    """Whether the knot, once the jaws open and the thread settles (for
-    :data:`surgsim.tasks.mocap.SETTLE_S`, as :func:`surgsim.tasks.mocap.tie_light_knot` lets
-    it), reads as ``target`` (and holds the pull test, with ``pull_test``). The scene is
-    returned to its moment before the jaws opened."""
-    from surgsim.scoring import SecurityConfig, score_suture
-
+    """Whether the knot, scored as :func:`surgsim.tasks.mocap.tie_light_knot` scores it
+    (:func:`surgsim.tasks.mocap.settle_and_score`), reads as ``target`` and, with
+    ``pull_test``, holds the pull test. The scene is returned to its moment before."""
     saved = scene.checkpoint()
     try:
-        open_jaws(scene)
-        rest(scene, SETTLE_S)
-        if not np.all(np.isfinite(scene.thread_points())):
-            return False
-        score = score_suture(
-            scene.model,
-            scene.data,
-            scene.suture,
-            security=SecurityConfig() if pull_test else None,
-        )
-        sec = score.security
-        return score.knot.name == target and (sec is None or bool(sec.held))
+        _, name, held, _ = settle_and_score(scene, pull_test)
+        return name == target and held is not False
     except SurgsimError:  # no projection reads it
         return False
     finally:

@@ -41,6 +41,7 @@ __all__ = [
     "long_end_offset",
     "open_jaws",
     "rest",
+    "settle_and_score",
     "tie_light_knot",
     "tie_scripted",
     "varied_config",
@@ -650,6 +651,27 @@ class LightKnotResult:
         }
 
 
+def settle_and_score(
+    scene: LightScene, pull_test: bool
+) -> tuple[str, str, bool | None, float | None]:
+    """Open the jaws where they are (no grasp takes the pull), let the thread settle for
+    :data:`SETTLE_S` and score the knot: its Rolfsen type and name (both ``"unstable"`` when
+    the thread's positions are not finite), whether it held the 1 N pull test (``None``
+    without ``pull_test``) and its slip there (mm; ``None`` when not run or no knot)."""
+    from surgsim.scoring import SecurityConfig, score_suture
+
+    open_jaws(scene)
+    rest(scene, SETTLE_S)
+    if not np.all(np.isfinite(scene.thread_points())):
+        return "unstable", "unstable", False if pull_test else None, None
+    m, d = scene.model, scene.data
+    score = score_suture(m, d, scene.suture, security=SecurityConfig() if pull_test else None)
+    sec = score.security
+    held = None if sec is None else bool(sec.held)
+    slip = None if sec is None or not np.isfinite(sec.slip) else 1e3 * float(sec.slip)
+    return score.knot.knot_type, score.knot.name, held, slip
+
+
 def tie_light_knot(
     seed: int,
     params: KnotParams | None = None,
@@ -677,8 +699,6 @@ def tie_light_knot(
     (e.g. an eval episode's, :func:`surgsim.evaluation.backends.light_config`); ``seed`` still
     seeds the plan.
     """
-    from surgsim.scoring import SecurityConfig, score_suture
-
     if not isinstance(tries, int) or tries < 1:
         raise SurgsimError(f"tie_light_knot: tries {tries!r}, expected an integer >= 1")
     if tries != 1 and (closed_loop or rewinds or reseed):
@@ -704,19 +724,10 @@ def tie_light_knot(
             reseed=reseed,
             progress=progress,
         )
-    m, d = scene.model, scene.data
-    if not result.unstable:
-        open_jaws(scene)  # no grasp takes the pull
-        rest(scene, SETTLE_S)
-    finite = bool(np.all(np.isfinite(scene.thread_points())))
-    if result.unstable or not finite:
+    if result.unstable:
         knot_type, name, held, slip = "unstable", "unstable", False if pull_test else None, None
     else:
-        score = score_suture(m, d, scene.suture, security=SecurityConfig() if pull_test else None)
-        knot_type, name = score.knot.knot_type, score.knot.name
-        sec = score.security
-        held = None if sec is None else bool(sec.held)
-        slip = None if sec is None or not np.isfinite(sec.slip) else 1e3 * float(sec.slip)
+        knot_type, name, held, slip = settle_and_score(scene, pull_test)
     cfg = scene.config
     return LightKnotResult(
         demonstration=knot.plan,
