@@ -82,6 +82,15 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
     assert episode["scene"] == "light" and episode["target"] == "half knot"
     assert episode["held"] is None and summary["successes"] == 0  # no pull test, no success
     assert episode["knot_type"] != "unstable"
+    assert summary["options"] == {
+        "scene": "light",
+        "seed": 0,
+        "episodes": 1,
+        "throws": ["half"],
+        "speed": 2.0,
+        "tries": 1,
+        "pull_test": False,
+    }
     demo = load_demonstration(out / "episode_0000.npz")
     assert set(demo.arms) == {"left", "right"}
     assert demo.arms["left"].t[-1] == pytest.approx(episode["sim_seconds"])

@@ -178,7 +178,17 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
 
 def _finish(args: argparse.Namespace, out: Path, episodes: list[dict], log: object) -> int:
     """Write ``record.json``, say how many tied and held, print the summary with ``--json``."""
-    summary = {**_summary(episodes), "versions": software_versions()}
+    # The options the demonstrations were made with, so a folder says how to make it again.
+    options = {
+        "scene": args.scene,
+        "seed": args.seed,
+        "episodes": args.episodes,
+        "throws": [t.strip() for t in args.throws.split(",")],
+        "speed": args.speed,
+        "tries": args.tries,
+        "pull_test": not args.no_pull_test,
+    }
+    summary = {**_summary(episodes), "options": options, "versions": software_versions()}
     (out / "record.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(
         f"{summary['successes']}/{summary['episodes']} episodes tied the target knot and held; "
