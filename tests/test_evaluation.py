@@ -120,6 +120,19 @@ def test_cut_plan(small_skill) -> None:
     assert len(cut_plan(plan, None)["left"]) == len(plan.tracks["left"])
 
 
+def test_episodes_settle_as_the_expert_s_demonstrations_did() -> None:
+    # A skill is scored as the demonstrations it learned from were: with the jaws open for as
+    # long as the backend's scripted expert waits before its own score.
+    from surgsim.tasks import mocap, robot
+
+    assert EvalConfig(backend="light").settle_seconds() == mocap.SETTLE_S == 1.0
+    assert EvalConfig(backend="robot").settle_seconds() == robot.SETTLE_S
+    assert robot.RobotKnotConfig().settle == robot.SETTLE_S
+    assert EvalConfig(backend="light", settle=0.25).settle_seconds() == 0.25
+    with pytest.raises(SurgsimError, match="settle"):
+        EvalConfig(settle=0.0)
+
+
 def test_bad_input(small_skill, tmp_path) -> None:
     folder, _, _ = small_skill
     with pytest.raises(SurgsimError, match="backend"):

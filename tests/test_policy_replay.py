@@ -22,10 +22,16 @@ def test_replay_in_its_own_scene_is_the_demonstration(demo) -> None:
     plan = ReplayPolicy(demo, *source).plan(Fixtures(*source))
     for arm, rec in demo.arms.items():
         tr = plan.tracks[arm]
+        # Bit for bit, not to rounding: the tie is chaotic at that scale, and the control
+        # experiment in its own scene must do what the demonstration did.
         assert np.array_equal(tr.t, rec.t) and np.array_equal(tr.gripper, rec.gripper)
-        assert np.abs(tr.position - rec.position).max() < 1e-12
-        dots = np.abs(np.sum(tr.orientation * rec.orientation, axis=1))
-        assert dots.min() > 1 - 1e-12
+        assert np.array_equal(tr.position, rec.position)
+        assert np.array_equal(tr.orientation, rec.orientation)
+        assert tr.position is not rec.position  # a copy: the plan can be changed safely
+    # A stitch a rounding error away is a move, made as any other.
+    moved = ReplayPolicy(demo, *source).plan(Fixtures((0.004, -0.002, 1.0 + 1e-12), source[1]))
+    offset = moved.tracks["left"].position - demo.arms["left"].position
+    assert np.abs(offset[:, 2] - 1e-12).max() < 1e-13 and not np.array_equal(offset, 0 * offset)
 
 
 def test_replay_moves_rigidly_with_the_stitch(demo) -> None:

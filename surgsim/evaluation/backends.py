@@ -135,7 +135,9 @@ def run_robot(
         obstacles=obstacles,
     )  # fmt: skip
     security = SecurityConfig() if config.pull_test else None
-    knot_config = robot.RobotKnotConfig(scene=scene_config, security=security, settle=config.settle)
+    knot_config = robot.RobotKnotConfig(
+        scene=scene_config, security=security, settle=config.settle_seconds()
+    )
     try:
         start = robot.start_robots(knot_config)
     except SurgsimError as exc:
@@ -167,7 +169,7 @@ def run_robot(
     hold = _open_and_hold(
         {side: start.controllers[k] for side, k in robot.SIDE_ARMS.items()},
         data,
-        config.settle,
+        config.settle_seconds(),
         rate,
     )
     robot.execute_plan(start, Demonstration(hold, rate), monitor=monitor, on_frame=on_frame,
@@ -281,7 +283,7 @@ def run_light(
     run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False, on_step=film)
     for side, (pos, quat) in light_start_poses(scene).items():
         scene.set_gripper(side, pos, quat, 1.0)  # open where they are
-    rest(scene, config.settle, on_step=None if on_frame is None else film)
+    rest(scene, config.settle_seconds(), on_step=None if on_frame is None else film)
     if _unstable(data):
         return failed_result(spec, "unstable", _unstable(data), clock)
     security = SecurityConfig() if config.pull_test else None

@@ -38,7 +38,10 @@ class EvalConfig:
         time_limit: simulated seconds after which the plan is cut (None: the whole plan); a
             short limit makes a smoke test, not an evaluation.
         pull_test: run the security pull test after the tie (``held`` needs it).
-        settle: seconds with the jaws open after the plan, before scoring.
+        settle: seconds with the jaws open after the plan, before scoring; ``None`` (the
+            default) settles as long as the backend's scripted expert does before its
+            demonstrations are scored (:meth:`settle_seconds`), so that a skill and the
+            demonstrations it learned from are scored alike.
         use_topoly: read the knot with topoly's HOMFLY-PT as well as the built-in invariants
             (importing topoly costs a few seconds per worker; the built-in table alone names
             the knots up to the square and granny).
@@ -55,8 +58,20 @@ class EvalConfig:
     obstacle_clearance: float = 0.015
     time_limit: float | None = None
     pull_test: bool = True
-    settle: float = 0.5
+    settle: float | None = None
     use_topoly: bool = True
+
+    def settle_seconds(self) -> float:
+        """Seconds the thread settles with the jaws open before scoring (s): ``settle``, or
+        where it is ``None`` the backend's scripted expert's (light:
+        :data:`surgsim.tasks.mocap.SETTLE_S`, robot: :data:`surgsim.tasks.robot.SETTLE_S`)."""
+        if self.settle is not None:
+            return float(self.settle)
+        if self.backend == "light":
+            from surgsim.tasks.mocap import SETTLE_S
+        else:
+            from surgsim.tasks.robot import SETTLE_S
+        return float(SETTLE_S)
 
     def __post_init__(self) -> None:
         if self.backend not in BACKENDS:
@@ -92,7 +107,7 @@ class EvalConfig:
             raise SurgsimError(
                 f"EvalConfig.time_limit: expected None or > 0 s, got {self.time_limit}"
             )
-        if not (np.isfinite(self.settle) and self.settle > 0):
+        if self.settle is not None and not (np.isfinite(self.settle) and self.settle > 0):
             raise SurgsimError(f"EvalConfig.settle: expected > 0 s, got {self.settle}")
         if self.obstacle_clearance < 0:
             raise SurgsimError("EvalConfig.obstacle_clearance: expected >= 0 m")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+import numpy as np
 from scipy.spatial.transform import Rotation
 
 from surgsim.demonstration import ArmTrack, Demonstration
@@ -55,13 +56,22 @@ class ReplayPolicy:
         fx = Fixtures() if fixtures is None else fixtures
         if not isinstance(fx, Fixtures):
             raise SurgsimError(f"plan: fixtures must be Fixtures, got {type(fx).__name__}")
+        # At the demonstrated stitch itself the recording is replayed as it was: the move
+        # would be the identity only to rounding (an inverse, quaternion round trips), and the
+        # tie is chaotic enough that such rounding can end it in another knot. So rolled out in
+        # its own scene the control experiment does what the demonstration did, step for step.
+        same = np.array_equal(fx.stitch_pose, self.source)
         move = reanchor(self.source, fx.stitch_pose)
         turn = Rotation.from_matrix(move[:3, :3])
         tracks, demo_time = {}, {}
         for arm, tr in self.demonstration.arms.items():
-            pos = tr.position @ move[:3, :3].T + move[:3, 3]
-            quat = (turn * Rotation.from_quat(tr.orientation[:, [1, 2, 3, 0]])).as_quat()
-            tracks[arm] = ArmTrack(tr.t.copy(), pos, quat[:, [3, 0, 1, 2]], tr.gripper.copy())
+            if same:
+                pos, quat = tr.position.copy(), tr.orientation.copy()
+            else:
+                pos = tr.position @ move[:3, :3].T + move[:3, 3]
+                turned = (turn * Rotation.from_quat(tr.orientation[:, [1, 2, 3, 0]])).as_quat()
+                quat = turned[:, [3, 0, 1, 2]]
+            tracks[arm] = ArmTrack(tr.t.copy(), pos, quat, tr.gripper.copy())
             demo_time[arm] = tr.t.copy()
         rate = self.demonstration.rate_hz
         return PolicyPlan(tracks, demo_time, (), float(rate), 0.0)

@@ -76,6 +76,9 @@ __all__ = [
 #: Which arm of the default scene each working gripper of a plan is (see ``DEFAULT_ARMS``).
 SIDE_ARMS = {"left": 0, "right": 1}
 
+#: How long the thread settles with the jaws open after the plan, before it is scored (s).
+SETTLE_S = 0.5
+
 #: Turn of the bite about the tissue normal in the robots' knot scene (rad). The scripted
 #: plan points the right jaws along the bite, and the right instrument comes through port 1
 #: from -y: with the bite along world x its jaws would be 76-86 degrees off the shaft in the
@@ -156,7 +159,7 @@ class RobotKnotConfig:
     pad_size: tuple[float, float] | None = (0.07, 0.06)
     jaw_clearance: float = 0.0005
     safety_every: int = 5
-    settle: float = 0.5
+    settle: float = SETTLE_S
     frame_rate: float = 30.0
     strand_offset: int = 21
     tail_vertex: int = 3
