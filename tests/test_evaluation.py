@@ -323,3 +323,64 @@ def test_light_config_starts_the_right_gripper_offset_in_the_world() -> None:
         LightScene(LightConfig(stitch_pos=spec.tissue_pos, stitch_quat=spec.tissue_quat))
     )["right"][0]
     np.testing.assert_allclose(moved - home, spec.start_offset, atol=1e-9)
+
+
+@pytest.mark.slow
+def test_own_scene_replay_runs_as_the_expert_ran(small_skill, tmp_path) -> None:
+    """The control experiment in its own scene is the expert's run itself: the light backend
+    builds the scene, starts the grippers, runs the plan and settles as the scripted expert
+    did before its demonstration was scored, step for step (the tie is chaotic: any rounding
+    on the way could end it in another knot)."""
+    import json
+    import shutil
+
+    from surgsim.demonstration import ArmTrack, Demonstration
+    from surgsim.evaluation import own_scene
+    from surgsim.sim.light import LightScene
+    from surgsim.tasks.mocap import (
+        SETTLE_S,
+        execute_plan,
+        light_knot_plan,
+        open_jaws,
+        rest,
+        varied_config,
+    )
+    from surgsim.tasks.scripted import KnotParams
+
+    scene = LightScene(varied_config(3))
+    plan = light_knot_plan(scene, KnotParams(seed=3)).plan
+    keep = plan.arms["left"].t <= 2.5  # the needle put down and the long end taken
+    cut = Demonstration(
+        {a: ArmTrack(tr.t[keep], tr.position[keep], tr.orientation[keep], tr.gripper[keep])
+         for a, tr in plan.arms.items()},
+        plan.rate_hz,
+    )  # fmt: skip
+    every = round(1.0 / (30.0 * scene.model.opt.timestep))  # the backend films at 30 Hz
+    expert: list[np.ndarray] = []
+
+    def grab(k: int) -> None:
+        if k % every == 0:
+            expert.append(scene.thread_points().copy())
+
+    execute_plan(scene, cut, progress=False, on_step=grab)
+    open_jaws(scene)
+    rest(scene, SETTLE_S, on_step=grab)
+
+    folder = tmp_path / "skill"
+    shutil.copytree(small_skill[0], folder)
+    (folder / "reference.npz").unlink()
+    save_demonstration(cut, folder / "reference.npz")
+    cfg = scene.config
+    fixtures = {"stitch_pos": list(cfg.stitch_pos), "stitch_quat": list(cfg.stitch_quat)}
+    (folder / "fixtures.json").write_text(json.dumps(fixtures))
+    ids = [scene.model.body(b).id for b in scene.suture.vertex_bodies]
+    frames: list[np.ndarray] = []
+
+    def film(model, data) -> None:
+        frames.append(data.xpos[ids].copy())
+
+    config = EvalConfig(backend="light", pull_test=False, use_topoly=False)
+    run_episode(folder, 0, 0, config, replay=True, spec=own_scene(folder), on_frame=film)
+    assert len(frames) == len(expert) > 90
+    for k, (got, want) in enumerate(zip(frames, expert, strict=True)):
+        assert np.array_equal(got, want), f"frame {k}"
