@@ -161,6 +161,7 @@ def test_smoke_two_episodes_two_workers_equal_one_process(small_skill) -> None:
     d = report.as_dict()
     assert d["episodes"] == 2 and sum(d["knot_types"].values()) == 2
     assert 0.0 <= d["success_rate"] <= 1.0
+    assert d["settings"]["settle_seconds"] == SHORT.settle
     # The same episodes in this process give the same results (not the wall time).
     for res in report.episodes:
         again = run_episode(folder, 3, res.index, SHORT)

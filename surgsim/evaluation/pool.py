@@ -99,6 +99,7 @@ def evaluate(
         "reference": (folder / REFERENCE_NAME).is_file(),
         "replay": replay,
         "config": _plain(dataclasses.asdict(cfg)),
+        "settle_seconds": cfg.settle_seconds(),  # what ``settle`` None came to
         "policy": None if policy is None else _plain(dataclasses.asdict(policy)),
         "ray": ray_address,
         "cpu_count": os.cpu_count(),
