@@ -136,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
             f"{unstable}, {entry['wall_seconds']:.0f} s -> {path}",
             file=log,
         )
-    return _finish(args, out, episodes, log)
+    return _finish(args, out, episodes, throws, log)
 
 
 def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tuple) -> int:
@@ -173,17 +173,19 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
             f"slip {_mm(entry['slip_mm'])}{unstable}, {entry['wall_seconds']:.0f} s -> {path}",
             file=log,
         )
-    return _finish(args, out, episodes, log)
+    return _finish(args, out, episodes, throws, log)
 
 
-def _finish(args: argparse.Namespace, out: Path, episodes: list[dict], log: object) -> int:
+def _finish(
+    args: argparse.Namespace, out: Path, episodes: list[dict], throws: tuple, log: object
+) -> int:
     """Write ``record.json``, say how many tied and held, print the summary with ``--json``."""
     # The options the demonstrations were made with, so a folder says how to make it again.
     options = {
         "scene": args.scene,
         "seed": args.seed,
         "episodes": args.episodes,
-        "throws": [t.strip() for t in args.throws.split(",")],
+        "throws": list(throws),
         "speed": args.speed,
         "tries": args.tries,
         "pull_test": not args.no_pull_test,

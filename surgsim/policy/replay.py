@@ -61,11 +61,11 @@ class ReplayPolicy:
         # tie is chaotic enough that such rounding can end it in another knot. So rolled out in
         # its own scene the control experiment does what the demonstration did, step for step.
         same = np.array_equal(fx.stitch_pose, self.source)
-        move = reanchor(self.source, fx.stitch_pose)
-        turn = Rotation.from_matrix(move[:3, :3])
+        move = None if same else reanchor(self.source, fx.stitch_pose)
+        turn = None if move is None else Rotation.from_matrix(move[:3, :3])
         tracks, demo_time = {}, {}
         for arm, tr in self.demonstration.arms.items():
-            if same:
+            if move is None or turn is None:
                 pos, quat = tr.position.copy(), tr.orientation.copy()
             else:
                 pos = tr.position @ move[:3, :3].T + move[:3, 3]
