@@ -135,9 +135,8 @@ def run_robot(
         obstacles=obstacles,
     )  # fmt: skip
     security = SecurityConfig() if config.pull_test else None
-    knot_config = robot.RobotKnotConfig(
-        scene=scene_config, security=security, settle=config.settle_seconds()
-    )
+    settle = config.settle_seconds()
+    knot_config = robot.RobotKnotConfig(scene=scene_config, security=security, settle=settle)
     try:
         start = robot.start_robots(knot_config)
     except SurgsimError as exc:
@@ -169,7 +168,7 @@ def run_robot(
     hold = _open_and_hold(
         {side: start.controllers[k] for side, k in robot.SIDE_ARMS.items()},
         data,
-        config.settle_seconds(),
+        settle,
         rate,
     )
     robot.execute_plan(start, Demonstration(hold, rate), monitor=monitor, on_frame=on_frame,

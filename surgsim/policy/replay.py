@@ -60,14 +60,13 @@ class ReplayPolicy:
         # would be the identity only to rounding (an inverse, quaternion round trips), and the
         # tie is chaotic enough that such rounding can end it in another knot. So rolled out in
         # its own scene the control experiment does what the demonstration did, step for step.
+        move = reanchor(self.source, fx.stitch_pose)
         same = np.array_equal(fx.stitch_pose, self.source)
-        move = None if same else reanchor(self.source, fx.stitch_pose)
-        turn = None if move is None else Rotation.from_matrix(move[:3, :3])
+        turn = Rotation.from_matrix(move[:3, :3])
         tracks, demo_time = {}, {}
         for arm, tr in self.demonstration.arms.items():
-            if move is None or turn is None:
-                pos, quat = tr.position.copy(), tr.orientation.copy()
-            else:
+            pos, quat = tr.position.copy(), tr.orientation.copy()
+            if not same:
                 pos = tr.position @ move[:3, :3].T + move[:3, 3]
                 turned = (turn * Rotation.from_quat(tr.orientation[:, [1, 2, 3, 0]])).as_quat()
                 quat = turned[:, [3, 0, 1, 2]]
