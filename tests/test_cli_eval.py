@@ -42,9 +42,15 @@ def test_eval_json_and_out_file(
     assert summary["versions"]["mujoco"]  # what the figures were measured with
     written = json.loads(out.read_text())
     assert len(written["results"]) == 1
+    # Each episode's scene, for breakdowns the summary does not make.
+    assert written["results"][0]["scene"]["index"] == 0
+    assert sum(b["episodes"] for b in summary["success_by_tilt"]) == 1
     # No silent overwrite.
     assert main(argv) == 2
     assert "--force" in capsys.readouterr().err
+    text = [a for a in argv if a not in ("--json", "--out", str(out))]
+    assert main(text) == 0
+    assert "by tissue tilt: " in capsys.readouterr().out
 
 
 @pytest.mark.slow

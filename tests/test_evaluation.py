@@ -385,3 +385,37 @@ def test_own_scene_replay_runs_as_the_expert_ran(small_skill, tmp_path) -> None:
     assert len(frames) == len(expert) > 90
     for k, (got, want) in enumerate(zip(frames, expert, strict=True)):
         assert np.array_equal(got, want), f"frame {k}"
+
+
+def test_episode_spec_tilt_and_slope() -> None:
+    import dataclasses
+
+    from scipy.spatial.transform import Rotation
+
+    spec = draw_episode(0, 0, EvalConfig(rot_range=(0.0, 0.0, 0.3)))
+    assert spec.tilt_deg == pytest.approx(0.0, abs=1e-9)
+    assert spec.slope == pytest.approx((0.0, 0.0), abs=1e-12)
+    # Tilted 0.1 rad about its x axis, then turned 90 deg about the world's z: the tissue's +y
+    # edge is raised, so down the slope is -y in the tissue's own frame whatever the turn.
+    turn = Rotation.from_rotvec([0, 0, np.pi / 2]) * Rotation.from_rotvec([0.1, 0, 0])
+    tilted = dataclasses.replace(spec, tissue_quat=tuple(turn.as_quat()[[3, 0, 1, 2]]))
+    assert tilted.tilt_deg == pytest.approx(np.degrees(0.1))
+    assert tilted.slope == pytest.approx((0.0, -np.sin(0.1)), abs=1e-12)
+    d = tilted.as_dict()
+    assert d["tilt_deg"] == pytest.approx(np.degrees(0.1)) and len(d["slope"]) == 2
+
+
+def test_report_breaks_the_rate_down_by_tilt_and_keeps_the_scenes() -> None:
+    cfg = EvalConfig()
+    scenes = [draw_episode(0, i, cfg) for i in range(5)]
+    results = [_result(i, "square" if i % 2 == 0 else "granny", True) for i in range(5)]
+    d = aggregate(results, 0, 1, 1.0, {"skill": "x"}, scenes[::-1]).as_dict()
+    assert [r["scene"] for r in d["results"]] == [s.as_dict() for s in scenes]
+    bands = d["success_by_tilt"]
+    assert sum(b["episodes"] for b in bands) == 5 and sum(b["successes"] for b in bands) == 3
+    for b in bands:
+        lo, hi = b["tilt_deg"]
+        assert hi - lo == 2.0
+        inside = [i for i, s in enumerate(scenes) if lo <= s.tilt_deg < hi]
+        assert b["episodes"] == len(inside) and b["successes"] == sum(i % 2 == 0 for i in inside)
+    assert aggregate(results, 0, 1, 1.0, {}).as_dict()["success_by_tilt"] == []

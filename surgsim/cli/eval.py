@@ -177,6 +177,12 @@ def _text(s: dict) -> str:
         f"peak trocar force: {_fmt(s['peak_trocar_force_n'], 'N')}",
         f"peak shaft offset from its port: {_fmt(s['peak_port_offset_mm'], 'mm')}",
         "failures: " + (", ".join(f"{k} {v}" for k, v in s["failures"].items()) or "none"),
+        "by tissue tilt: "
+        + ", ".join(
+            f"{lo:g}-{hi:g} deg {b['successes']}/{b['episodes']}"
+            for b in s["success_by_tilt"]
+            for lo, hi in [b["tilt_deg"]]
+        ),
         f"{s['episodes_per_second']:.3g} episodes/s with {s['workers']} worker(s), "
         f"{s['wall_seconds']:.0f} s",
     ]

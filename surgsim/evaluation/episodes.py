@@ -44,13 +44,31 @@ class EpisodeSpec:
     start_offset: tuple[float, float, float]
     obstacle: tuple[tuple[float, float, float], float] | None
 
+    @property
+    def slope(self) -> tuple[float, float]:
+        """The tissue plane's fall line: the world's down (-z, gravity's direction in every
+        scene) in the stitch frame's x and y; its length is the sine of the tissue's tilt.
+        (0, 0) for level tissue."""
+        turn = Rotation.from_quat(np.asarray(self.tissue_quat)[[1, 2, 3, 0]])
+        down = turn.inv().apply([0.0, 0.0, -1.0])
+        return float(down[0]), float(down[1])
+
+    @property
+    def tilt_deg(self) -> float:
+        """Angle of the tissue's normal from the world's up (degrees)."""
+        turn = Rotation.from_quat(np.asarray(self.tissue_quat)[[1, 2, 3, 0]])
+        up = turn.apply([0.0, 0.0, 1.0])
+        return float(np.degrees(np.arccos(np.clip(up[2], -1.0, 1.0))))
+
     def as_dict(self) -> dict[str, object]:
-        """JSON-serialisable fields."""
+        """JSON-serialisable fields, with the derived ``tilt_deg`` and ``slope``."""
         return {
             "index": self.index,
             "seed": self.seed,
             "tissue_pos": list(self.tissue_pos),
             "tissue_quat": list(self.tissue_quat),
+            "tilt_deg": self.tilt_deg,
+            "slope": list(self.slope),
             "start_offset": list(self.start_offset),
             "obstacle": None
             if self.obstacle is None

@@ -19,6 +19,7 @@ from tqdm import tqdm
 
 from surgsim.errors import SurgsimError
 from surgsim.evaluation.config import EvalConfig
+from surgsim.evaluation.episodes import draw_episode
 from surgsim.evaluation.report import EvalReport, aggregate
 from surgsim.evaluation.result import EpisodeResult
 from surgsim.evaluation.runner import REFERENCE_NAME, load_policy, run_episode
@@ -104,7 +105,10 @@ def evaluate(
         "ray": ray_address,
         "cpu_count": os.cpu_count(),
     }
-    return aggregate(results, seed, workers, time.perf_counter() - clock, settings)
+    # Each episode's scene, drawn again here (cheap, and the same as the workers drew), so
+    # that the report can say which scenes failed.
+    scenes = [draw_episode(seed, i, cfg) for i in range(episodes)]
+    return aggregate(results, seed, workers, time.perf_counter() - clock, settings, scenes)
 
 
 def _plain(value: object) -> object:

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from surgsim.evaluation.episodes import EpisodeSpec
 from surgsim.evaluation.result import FAILURE_CAUSES, EpisodeResult
 
 __all__ = ["EvalReport", "aggregate", "wilson_interval"]
@@ -45,6 +46,8 @@ class EvalReport:
         workers: processes (or Ray tasks in flight) used.
         wall_seconds: wall-clock time of the whole evaluation.
         settings: the configuration as plain values (skill, backend, target, ...).
+        scenes: each episode's scene, in episode order (empty when not known): the per-episode
+            results then carry it, and the summary breaks the success rate down by tilt.
     """
 
     episodes: tuple[EpisodeResult, ...]
@@ -52,6 +55,7 @@ class EvalReport:
     workers: int
     wall_seconds: float
     settings: dict[str, object]
+    scenes: tuple[EpisodeSpec, ...] = ()
 
     @property
     def n(self) -> int:
@@ -76,6 +80,11 @@ class EvalReport:
         with_obstacle = [e for e in eps if e.obstacle]
         without = [e for e in eps if not e.obstacle]
         succ = [e for e in eps if e.success]
+        scenes = {spec.index: spec for spec in self.scenes}
+        results = [e.as_dict() for e in eps]
+        for r in results:
+            if r["index"] in scenes:
+                r["scene"] = scenes[r["index"]].as_dict()
         return {
             "settings": self.settings,
             "seed": self.seed,
@@ -95,10 +104,34 @@ class EvalReport:
             "peak_trocar_force_n": _stats([e.peak_trocar_force for e in eps]),
             "peak_port_offset_mm": _mm(_stats([e.peak_port_offset for e in eps])),
             "failures": {c: failures[c] for c in FAILURE_CAUSES if failures[c]},
+            "success_by_tilt": _by_tilt(eps, scenes),
             "wall_seconds": self.wall_seconds,
             "episodes_per_second": self.n / self.wall_seconds if self.wall_seconds > 0 else None,
-            "results": [e.as_dict() for e in eps],
+            "results": results,
         }
+
+
+#: Width of the tilt bins of the success rate's breakdown (degrees).
+TILT_BIN_DEG = 2.0
+
+
+def _by_tilt(
+    eps: Sequence[EpisodeResult], scenes: dict[int, EpisodeSpec]
+) -> list[dict[str, object]]:
+    """Successes and episodes per :data:`TILT_BIN_DEG` band of the tissue's tilt, lowest
+    first, bands without episodes left out; empty when the scenes are not known. A tilt
+    turns gravity into the tissue plane, which the light scene's tie is sensitive to."""
+    counts: dict[int, list[int]] = {}
+    for e in eps:
+        if e.index in scenes:
+            band = int(scenes[e.index].tilt_deg // TILT_BIN_DEG)
+            counts.setdefault(band, [0, 0])
+            counts[band][0] += int(e.success)
+            counts[band][1] += 1
+    return [
+        {"tilt_deg": [b * TILT_BIN_DEG, (b + 1) * TILT_BIN_DEG], "successes": k, "episodes": n}
+        for b, (k, n) in sorted(counts.items())
+    ]
 
 
 def _rate(eps: Sequence[EpisodeResult]) -> float | None:
@@ -111,8 +144,12 @@ def _mm(stats: dict[str, float | None]) -> dict[str, float | None]:
 
 def aggregate(
     results: Sequence[EpisodeResult], seed: int, workers: int, wall_seconds: float,
-    settings: dict[str, object],
+    settings: dict[str, object], scenes: Sequence[EpisodeSpec] = (),
 ) -> EvalReport:  # fmt: skip
-    """The report of ``results`` (sorted by episode index)."""
+    """The report of ``results`` (sorted by episode index), with the episodes' ``scenes``
+    when given."""
     ordered = tuple(sorted(results, key=lambda e: e.index))
-    return EvalReport(ordered, int(seed), int(workers), float(wall_seconds), dict(settings))
+    return EvalReport(
+        ordered, int(seed), int(workers), float(wall_seconds), dict(settings),
+        tuple(sorted(scenes, key=lambda s: s.index)),
+    )  # fmt: skip
