@@ -75,7 +75,8 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
 ) -> None:
     out = tmp_path / "light"
     args = ["record", "--scene", "light", "--episodes", "1", "--out", str(out)]
-    extra = ["--throws", "half", "--speed", "2", "--no-pull-test", "--no-progress", "--json"]
+    extra = ["--throws", "half", "--speed", "2", "--no-pull-test", "--no-progress", "--json",
+             "--first-wind", "-1"]  # fmt: skip
     assert main([*args, *extra]) == 0
     summary = json.loads(capsys.readouterr().out)
     episode = summary["per_episode"][0]
@@ -88,6 +89,7 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
         "episodes": 1,
         "throws": ["half"],
         "speed": 2.0,
+        "first_wind": -1,
         "tries": 1,
         "pull_test": False,
     }

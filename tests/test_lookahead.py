@@ -37,11 +37,20 @@ def test_a_rejected_try_is_undone_and_the_kept_plan_replays_exactly(
         calls.append(name)
         return calls.count(name) > 1  # each throw's first try "fails", its second is kept
 
+    def square_second(scene: LightScene, pull_test: bool) -> tuple:
+        calls.append("square")
+        if calls.count("square") > 1:
+            return ("3_1#3_1*", "square", True, 0.01)
+        return ("3_1", "half knot", True, 0.0)
+
     monkeypatch.setattr(lookahead, "_reads", reject_first)
-    monkeypatch.setattr(lookahead, "final_reading", reject_first)
+    monkeypatch.setattr(lookahead, "final_score", square_second)
     scene = LightScene(varied_config(2))
-    knot, result, used = lookahead.tie_with_lookahead(scene, _PARAMS, tries=3, progress=False)
+    knot, result, used, reading = lookahead.tie_with_lookahead(
+        scene, _PARAMS, tries=3, progress=False
+    )
     assert used == (2, 2) and calls == ["half knot"] * 2 + ["square"] * 2
+    assert reading == ("3_1#3_1*", "square", True, 0.01)  # the kept try's, passed on
     assert not result.unstable
     end = _state(scene)
 
@@ -76,3 +85,17 @@ def test_bad_tries_raise() -> None:
     slow = LightScene(dataclasses.replace(varied_config(0), timestep=0.005))
     with pytest.raises(SurgsimError, match="plan rate below"):
         lookahead.tie_with_lookahead(slow, dataclasses.replace(_PARAMS, rate_hz=400.0), tries=2)
+
+
+@pytest.mark.slow
+def test_final_score_leaves_the_scene_where_scoring_again_reads_the_same() -> None:
+    # tie_light_knot takes the looking-ahead expert's own score of its kept last try instead of
+    # scoring again: that is only the same score if final_score leaves the scene as it was.
+    from surgsim.tasks.mocap import settle_and_score
+
+    scene = LightScene(varied_config(2))
+    execute_plan(scene, light_knot_plan(scene, _PARAMS).plan, until=1.0, progress=False)
+    before = _state(scene)
+    reading = lookahead.final_score(scene, True)
+    np.testing.assert_array_equal(_state(scene), before)
+    assert reading is not None and reading == settle_and_score(scene, True)

@@ -38,6 +38,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--speed", type=float, default=1.0, help="scale of the plan's motion speeds (1)"
     )
     parser.add_argument(
+        "--first-wind",
+        type=int,
+        default=1,
+        choices=(1, -1),
+        help="winding direction of the first throw, 1 or -1 (the later throws alternate, so "
+        "either ties the square knot, one the mirror image of the other's hand motions)",
+    )
+    parser.add_argument(
         "--no-pull-test", action="store_true", help="skip the security pull test (faster)"
     )
     parser.add_argument(
@@ -104,7 +112,9 @@ def run(args: argparse.Namespace) -> int:
     from surgsim.tasks.robot import RobotKnotConfig, episode_config, tie_knot
 
     base = RobotKnotConfig()
-    knot = dataclasses.replace(base.knot, throws=throws, speed=args.speed)
+    knot = dataclasses.replace(
+        base.knot, throws=throws, speed=args.speed, first_wind=args.first_wind
+    )
     base = dataclasses.replace(base, knot=knot)
     if args.no_pull_test:
         base = dataclasses.replace(base, security=None)
@@ -147,7 +157,7 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
     from surgsim.tasks.mocap import tie_light_knot
     from surgsim.tasks.scripted import KnotParams
 
-    params = KnotParams(throws=throws, speed=args.speed)
+    params = KnotParams(throws=throws, speed=args.speed, first_wind=args.first_wind)
     out.mkdir(parents=True, exist_ok=True)
     log = sys.stderr if args.json else sys.stdout
     episodes = []
@@ -187,6 +197,7 @@ def _finish(
         "episodes": args.episodes,
         "throws": list(throws),
         "speed": args.speed,
+        "first_wind": args.first_wind,
         "tries": args.tries,
         "pull_test": not args.no_pull_test,
     }

@@ -16,6 +16,7 @@ learned policy does not: its figures are an expert's, not a policy's.
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 
@@ -38,7 +39,7 @@ from surgsim.tasks.mocap import (
 )
 from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
 
-__all__ = ["final_reading", "tie_with_lookahead"]
+__all__ = ["LookaheadRun", "Reading", "final_reading", "final_score", "tie_with_lookahead"]
 
 
 def _first_phase(knot: ScriptedKnot, k: int) -> str:
@@ -47,18 +48,52 @@ def _first_phase(knot: ScriptedKnot, k: int) -> str:
     return name.split("/", 1)[1]
 
 
-def final_reading(scene: LightScene, target: str, pull_test: bool) -> bool:
-    """Whether the knot, scored as :func:`surgsim.tasks.mocap.tie_light_knot` scores it
-    (:func:`surgsim.tasks.mocap.settle_and_score`), reads as ``target`` and, with
-    ``pull_test``, holds the pull test. The scene is returned to its moment before."""
+#: What :func:`surgsim.tasks.mocap.settle_and_score` returns: the knot's Rolfsen type and
+#: name, whether it held the pull test (``None`` without one) and its slip (mm).
+Reading = tuple[str, str, bool | None, float | None]
+
+
+class LookaheadRun(NamedTuple):
+    """What :func:`tie_with_lookahead` did.
+
+    Attributes:
+        knot: the plan of the kept tries (a demonstration: run open loop from the start state
+            it ties the same knot) with its phases.
+        execution: what running it did (steps, wall time, grasp log, slip and stretch of the
+            kept tries only).
+        tries: the tries each throw took.
+        reading: the last throw's kept try as :func:`final_score` read it, where it was read
+            (``None`` where the last try was kept unread or the physics blew up); the scene
+            stands where that reading started, so scoring it again gives the same.
+    """
+
+    knot: ScriptedKnot
+    execution: ExecutionResult
+    tries: tuple[int, ...]
+    reading: Reading | None
+
+
+def final_score(scene: LightScene, pull_test: bool) -> Reading | None:
+    """The knot scored as :func:`surgsim.tasks.mocap.tie_light_knot` scores it
+    (:func:`surgsim.tasks.mocap.settle_and_score`), ``None`` where no projection reads it.
+    The scene is returned to its moment before."""
     saved = scene.checkpoint()
     try:
-        _, name, held, _ = settle_and_score(scene, pull_test)
-        return name == target and held is not False
+        return settle_and_score(scene, pull_test)
     except SurgsimError:  # no projection reads it
-        return False
+        return None
     finally:
         scene.restore(saved)
+
+
+def final_reading(scene: LightScene, target: str, pull_test: bool) -> bool:
+    """Whether the knot, scored by :func:`final_score`, reads as ``target`` and, with
+    ``pull_test``, holds the pull test. The scene is returned to its moment before."""
+    return _accepts(final_score(scene, pull_test), target)
+
+
+def _accepts(reading: Reading | None, target: str) -> bool:
+    return reading is not None and reading[1] == target and reading[2] is not False
 
 
 def tie_with_lookahead(
@@ -68,7 +103,7 @@ def tie_with_lookahead(
     tries: int = 4,
     pull_test: bool = True,
     progress: bool | None = None,
-) -> tuple[ScriptedKnot, ExecutionResult, tuple[int, ...]]:
+) -> LookaheadRun:
     """Run the scripted knot in ``scene`` from its start state, each throw tried up to
     ``tries`` times.
 
@@ -76,7 +111,7 @@ def tie_with_lookahead(
     not the last is kept where the thread between the jaws reads as it should by then
     (:func:`surgsim.tasks.mocap.between_jaws`: a half knot after the first); the last throw
     is kept where the whole knot reads as the target after the jaws open and the thread
-    settles (:func:`final_reading`, with the pull test when ``pull_test``). Throws whose
+    settles (:func:`final_score`, with the pull test when ``pull_test``). Throws whose
     reading between the jaws has not been checked against outcomes (any but a first half
     throw and a square knot's second, :func:`surgsim.tasks.mocap._checked_name`) are kept as
     they come. Each new try draws the plan's tremor and timing anew from the throw's first
@@ -93,9 +128,8 @@ def tie_with_lookahead(
         progress: show a tqdm bar per piece of the plan run.
 
     Returns:
-        The plan of the kept tries (a demonstration: run open loop from the start state it
-        ties the same knot), what running it did (steps, wall time, grasp log, slip and
-        stretch of the kept tries only), and the tries each throw took.
+        A :class:`LookaheadRun`: the plan of the kept tries, what running it did, the tries
+        each throw took and the last throw's reading (which the caller need not make again).
 
     Raises:
         SurgsimError: for ``tries`` < 1, or a timestep of two plan samples or more.
@@ -131,11 +165,17 @@ def tie_with_lookahead(
         at = _sample_index(run, _phase_start(knot, f"throw{k}/{first}") + offset)
         return first, at, (at - 2) / run.rate_hz
 
+    def finish(tries_used: list[int], reading: Reading | None = None) -> LookaheadRun:
+        return LookaheadRun(
+            ScriptedKnot(run, tuple(phases), base), _joined(parts), tuple(tries_used), reading
+        )
+
+    reading: Reading | None = None
     n = len(base.throws)
     for k in range(n):
         first, at, cut = cut_before(k)
         if since < cut and not upto(cut):  # after throw k - 1 the run stands at ``cut``
-            return ScriptedKnot(run, tuple(phases), base), _joined(parts), tuple(used)
+            return finish(used)
         saved, kept_parts = scene.checkpoint(), len(parts)
         name = target_name(base) if k == n - 1 else _checked_name(base, k)
         for attempt in range(tries):
@@ -150,16 +190,18 @@ def tie_with_lookahead(
             stable = upto(end)
             last = attempt == tries - 1
             if not stable and last:
-                return ScriptedKnot(run, tuple(phases), base), _joined(parts), (*used, attempt + 1)
+                return finish([*used, attempt + 1])
             if not stable:
                 continue  # the physics blew up: the saved moment undoes it too
+            reading = None
             if last or name is None:
                 ok = True  # kept whatever it reads
             elif k == n - 1:
-                ok = final_reading(scene, name, pull_test)
+                reading = final_score(scene, pull_test)
+                ok = _accepts(reading, name)
             else:
                 ok = _reads(scene, name)
             if ok:
                 used.append(attempt + 1)
                 break
-    return ScriptedKnot(run, tuple(phases), base), _joined(parts), tuple(used)
+    return finish(used, reading)  # the last throw's kept try's reading, where it was read

@@ -709,10 +709,11 @@ def tie_light_knot(
     base = dataclasses.replace(params or KnotParams(), seed=seed)
     scene = LightScene(varied_config(seed, vary) if config is None else config)
     used: tuple[int, ...] = ()
+    reading = None  # the looking-ahead expert's own score of its last try, where it made one
     if tries != 1:
         from surgsim.tasks.lookahead import tie_with_lookahead
 
-        knot, result, used = tie_with_lookahead(
+        knot, result, used, reading = tie_with_lookahead(
             scene, base, tries=tries, pull_test=pull_test, progress=progress
         )
     else:
@@ -726,6 +727,9 @@ def tie_light_knot(
         )
     if result.unstable:
         knot_type, name, held, slip = "unstable", "unstable", False if pull_test else None, None
+    elif reading is not None:
+        # Scored from this very state already (the scene was returned to it): the same again.
+        knot_type, name, held, slip = reading
     else:
         knot_type, name, held, slip = settle_and_score(scene, pull_test)
     cfg = scene.config
