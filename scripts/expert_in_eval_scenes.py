@@ -4,6 +4,8 @@ learned from it can reach in that scene family.
     .venv/bin/python scripts/expert_in_eval_scenes.py --seed 0 --episodes 20 --workers 2
     .venv/bin/python scripts/expert_in_eval_scenes.py --seed 0 --episodes 20 --rot-range 0 0 0.3
     .venv/bin/python scripts/expert_in_eval_scenes.py --seed 0 --only 0 1 9 --gravity-with-tissue
+    .venv/bin/python scripts/expert_in_eval_scenes.py --only 0 1 --gravity-with-tissue \
+        --slope-on tail
 
 Episode ``i`` is the scene ``surgsim eval --seed S`` draws for it (``draw_episode``: stitch pose,
 the right gripper's start offset; the ball is drawn too, but the light scene has no obstacle
@@ -14,12 +16,16 @@ with the episode's scene, ``light_config``, and plan seed ``i``: the jaws open, 
 ranges (rad). The other draws stay the same, so ``0 0 0.3`` gives the same scenes with the
 tissue level. ``--gravity-with-tissue`` keeps the tilt and turns gravity with the tissue: the
 level scene, turned (the scene's start state turns with its tissue), so it tells what the tilt
-does through gravity from anything else it changes.
+does through gravity from anything else it changes. ``--slope-on PART`` then puts the tilt's
+in-plane gravity back on one part of the suture as an applied force (the tail, the long end up
+to the left jaws' grasp, or the rest of the long end with the needle), to tell which part the
+tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot.
 
 One JSON line per episode, then the totals. On 2026-12-18 (MuJoCo 4.1.0, the needle's start
 turned with the tissue), the first 20 of ``--seed 0`` tied 9 as drawn and 17 with ``--rot-range
 0 0 0.3``; of the 9 that tied level but not as drawn (0, 1, 9, 10, 11, 15, 16, 17, 19), 7 tied
-with ``--gravity-with-tissue``.
+with ``--gravity-with-tissue``. On 2026-12-20 (MuJoCo 4.2.0) the first 20 tied 8 as drawn
+(docs/knot_notes.md has the day's experiments with ``--first-wind`` and ``--slope-on``).
 """
 
 from __future__ import annotations
@@ -31,15 +37,40 @@ from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import nullcontext
 
+#: The parts of the suture ``--slope-on`` can put the tilt's in-plane gravity back on: the
+#: tail (its end to the bite), the long end as far as the left jaws take it, and the rest of
+#: the long end with the needle.
+PARTS = ("tail", "long", "free")
+
+
+def _part_bodies(scene, part: str) -> list[int]:
+    """Body ids of one of :data:`PARTS` of the light scene's suture."""
+    from surgsim.tasks.mocap import STRAND_OFFSET
+
+    m, suture = scene.model, scene.suture
+    vertices = [m.body(name).id for name in suture.vertex_bodies]
+    exit_vertex = suture.held_vertices[-1]
+    held = exit_vertex + round(STRAND_OFFSET / suture.config.edge_length)
+    if part == "tail":
+        return vertices[: suture.held_vertices[0]]
+    if part == "long":
+        return vertices[exit_vertex + 1 : held + 1]
+    needle = [b for b in range(m.nbody) if m.body(b).name.endswith("needle")]
+    return vertices[held + 1 :] + needle
+
 
 def tie_in_episode(
     index: int,
     seed: int,
     rot_range: tuple[float, float, float] | None,
     gravity_with_tissue: bool = False,
+    first_wind: int = 1,
+    slope_on: str | None = None,
 ) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored; with
-    ``gravity_with_tissue``, gravity is turned with the tissue (the level scene, turned)."""
+    ``gravity_with_tissue``, gravity is turned with the tissue (the level scene, turned).
+    ``slope_on`` (one of :data:`PARTS`, with ``gravity_with_tissue``) puts the in-plane part of
+    the real gravity back on that part of the suture only, as an applied force."""
     import dataclasses
 
     import numpy as np
@@ -47,16 +78,44 @@ def tie_in_episode(
     from surgsim.evaluation import EvalConfig, draw_episode
     from surgsim.evaluation.backends import light_config
     from surgsim.policy.fixtures import quat_wxyz_to_matrix
-    from surgsim.tasks.mocap import tie_light_knot
+    from surgsim.sim.light import LightScene
+    from surgsim.tasks.mocap import settle_and_score, tie_scripted
+    from surgsim.tasks.scripted import KnotParams, target_name
 
     config = EvalConfig() if rot_range is None else EvalConfig(rot_range=rot_range)
     spec = draw_episode(seed, index, config)
-    scene = light_config(spec)
+    scene_config = light_config(spec)
+    real = np.asarray(scene_config.gravity)
+    turned = quat_wxyz_to_matrix(spec.tissue_quat) @ real
     if gravity_with_tissue:
-        g = quat_wxyz_to_matrix(spec.tissue_quat) @ np.asarray(scene.gravity)
-        scene = dataclasses.replace(scene, gravity=tuple(float(v) for v in g))
-    result = tie_light_knot(index, config=scene, progress=False)
-    return {"index": index, "obstacle": spec.obstacle is not None, **result.summary()}
+        scene_config = dataclasses.replace(scene_config, gravity=tuple(float(v) for v in turned))
+    # tie_light_knot's steps, with the scene at hand for the applied forces.
+    params = KnotParams(seed=index, first_wind=first_wind)
+    scene = LightScene(scene_config)
+    if slope_on is not None:
+        m, d = scene.model, scene.data
+        for b in _part_bodies(scene, slope_on):
+            weight = (1.0 - m.body_gravcomp[b]) * m.body_mass[b]  # what gravity acts on
+            d.xfrc_applied[b, :3] = weight * (real - turned)
+    _, execution = tie_scripted(scene, params, progress=False)
+    if execution.unstable:
+        knot_type, name, held, slip = "unstable", "unstable", False, None
+    else:
+        knot_type, name, held, slip = settle_and_score(scene, True)
+    target = target_name(params)
+    slope = spec.slope
+    return {
+        "index": index,
+        "obstacle": spec.obstacle is not None,
+        "slope": [round(v, 4) for v in slope],
+        "knot_type": knot_type,
+        "knot_name": name,
+        "target": target,
+        "held": held,
+        "success": name == target and bool(held),
+        "slip_mm": slip,
+        "unstable": execution.unstable,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -77,8 +136,21 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="turn gravity with the tissue: the level scene, turned (an experiment)",
     )
+    parser.add_argument(
+        "--slope-on",
+        choices=PARTS,
+        default=None,
+        help="with --gravity-with-tissue: put the tilt's in-plane gravity back on this part of "
+        "the suture only (tail; long: the long end up to the left jaws' grasp; free: the rest "
+        "and the needle)",
+    )
+    parser.add_argument(
+        "--first-wind", type=int, choices=(1, -1), default=1, help="the first throw's winding"
+    )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
+    if args.slope_on is not None and not args.gravity_with_tissue:
+        parser.error("--slope-on: needs --gravity-with-tissue (the rest of the suture level)")
     if args.only is not None and args.first is not None:
         parser.error("--first: not with --only, which names the episodes")
     args.first = 0 if args.first is None else args.first
@@ -90,7 +162,12 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--only: expected episode numbers >= 0, got {args.only}")
     rot = None if args.rot_range is None else tuple(args.rot_range)
     tie = functools.partial(
-        tie_in_episode, seed=args.seed, rot_range=rot, gravity_with_tissue=args.gravity_with_tissue
+        tie_in_episode,
+        seed=args.seed,
+        rot_range=rot,
+        gravity_with_tissue=args.gravity_with_tissue,
+        first_wind=args.first_wind,
+        slope_on=args.slope_on,
     )
     indices = args.only if args.only is not None else range(args.first, args.first + args.episodes)
     results = []
@@ -105,6 +182,8 @@ def main(argv: list[str] | None = None) -> int:
         "knots": dict(Counter(r["knot_name"] for r in results)),
         "rot_range": rot,
         "gravity_with_tissue": args.gravity_with_tissue,
+        "slope_on": args.slope_on,
+        "first_wind": args.first_wind,
         "versions": software_versions(),
     }
     print(json.dumps(total))

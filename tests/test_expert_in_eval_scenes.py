@@ -1,0 +1,42 @@
+"""``scripts/expert_in_eval_scenes.py``: the parts of the suture its ``--slope-on`` acts on,
+and its refusal of options that would be ignored."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from surgsim.sim.light import LightScene
+
+_PATH = Path(__file__).resolve().parents[1] / "scripts" / "expert_in_eval_scenes.py"
+
+
+@pytest.fixture(scope="module")
+def script():
+    spec = importlib.util.spec_from_file_location("expert_in_eval_scenes", _PATH)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_parts_split_the_suture_outside_the_bite(script) -> None:
+    scene = LightScene()
+    m, suture = scene.model, scene.suture
+    parts = {p: script._part_bodies(scene, p) for p in script.PARTS}
+    vertices = [m.body(name).id for name in suture.vertex_bodies]
+    bite = {vertices[i] for i in suture.held_vertices}
+    needle = m.body("suture/needle").id
+    everything = [b for p in script.PARTS for b in parts[p]]
+    assert len(everything) == len(set(everything))  # no body in two parts
+    assert set(everything) | bite == set(vertices) | {needle}
+    assert parts["tail"] == vertices[: suture.held_vertices[0]]
+    assert needle in parts["free"] and vertices[-1] in parts["free"]
+
+
+def test_slope_on_needs_gravity_with_tissue(script, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        script.main(["--only", "0", "--slope-on", "tail"])
+    assert exc.value.code == 2
+    assert "--gravity-with-tissue" in capsys.readouterr().err
