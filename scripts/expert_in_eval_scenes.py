@@ -79,8 +79,8 @@ def tie_in_episode(
     from surgsim.evaluation.backends import light_config
     from surgsim.policy.fixtures import quat_wxyz_to_matrix
     from surgsim.sim.light import LightScene
-    from surgsim.tasks.mocap import settle_and_score, tie_scripted
-    from surgsim.tasks.scripted import KnotParams, target_name
+    from surgsim.tasks.mocap import tie_light_knot
+    from surgsim.tasks.scripted import KnotParams
 
     config = EvalConfig() if rot_range is None else EvalConfig(rot_range=rot_range)
     spec = draw_episode(seed, index, config)
@@ -89,32 +89,18 @@ def tie_in_episode(
     turned = quat_wxyz_to_matrix(spec.tissue_quat) @ real
     if gravity_with_tissue:
         scene_config = dataclasses.replace(scene_config, gravity=tuple(float(v) for v in turned))
-    # tie_light_knot's steps, with the scene at hand for the applied forces.
-    params = KnotParams(seed=index, first_wind=first_wind)
     scene = LightScene(scene_config)
     if slope_on is not None:
         m, d = scene.model, scene.data
         for b in _part_bodies(scene, slope_on):
             weight = (1.0 - m.body_gravcomp[b]) * m.body_mass[b]  # what gravity acts on
             d.xfrc_applied[b, :3] = weight * (real - turned)
-    _, execution = tie_scripted(scene, params, progress=False)
-    if execution.unstable:
-        knot_type, name, held, slip = "unstable", "unstable", False, None
-    else:
-        knot_type, name, held, slip = settle_and_score(scene, True)
-    target = target_name(params)
-    slope = spec.slope
+    result = tie_light_knot(index, KnotParams(first_wind=first_wind), scene=scene, progress=False)
     return {
         "index": index,
         "obstacle": spec.obstacle is not None,
-        "slope": [round(v, 4) for v in slope],
-        "knot_type": knot_type,
-        "knot_name": name,
-        "target": target,
-        "held": held,
-        "success": name == target and bool(held),
-        "slip_mm": slip,
-        "unstable": execution.unstable,
+        "slope": [round(v, 4) for v in spec.slope],
+        **result.summary(),
     }
 
 

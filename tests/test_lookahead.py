@@ -82,6 +82,8 @@ def test_bad_tries_raise() -> None:
         tie_light_knot(0, _PARAMS, tries=2, rewinds=1)
     with pytest.raises(SurgsimError, match="tries 0"):
         tie_light_knot(0, _PARAMS, tries=0, rewinds=1)
+    with pytest.raises(SurgsimError, match="not both"):
+        tie_light_knot(0, _PARAMS, scene=scene, config=scene.config)
     slow = LightScene(dataclasses.replace(varied_config(0), timestep=0.005))
     with pytest.raises(SurgsimError, match="plan rate below"):
         lookahead.tie_with_lookahead(slow, dataclasses.replace(_PARAMS, rate_hz=400.0), tries=2)

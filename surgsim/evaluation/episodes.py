@@ -44,21 +44,23 @@ class EpisodeSpec:
     start_offset: tuple[float, float, float]
     obstacle: tuple[tuple[float, float, float], float] | None
 
+    def _down(self) -> np.ndarray:
+        """The world's down (-z) in the stitch frame: (3,)."""
+        turn = Rotation.from_quat(np.asarray(self.tissue_quat)[[1, 2, 3, 0]])
+        return turn.inv().apply([0.0, 0.0, -1.0])
+
     @property
     def slope(self) -> tuple[float, float]:
         """The tissue plane's fall line: the world's down (-z, gravity's direction in every
         scene) in the stitch frame's x and y; its length is the sine of the tissue's tilt.
         (0, 0) for level tissue."""
-        turn = Rotation.from_quat(np.asarray(self.tissue_quat)[[1, 2, 3, 0]])
-        down = turn.inv().apply([0.0, 0.0, -1.0])
+        down = self._down()
         return float(down[0]), float(down[1])
 
     @property
     def tilt_deg(self) -> float:
         """Angle of the tissue's normal from the world's up (degrees)."""
-        turn = Rotation.from_quat(np.asarray(self.tissue_quat)[[1, 2, 3, 0]])
-        up = turn.apply([0.0, 0.0, 1.0])
-        return float(np.degrees(np.arccos(np.clip(up[2], -1.0, 1.0))))
+        return float(np.degrees(np.arccos(np.clip(-self._down()[2], -1.0, 1.0))))
 
     def as_dict(self) -> dict[str, object]:
         """JSON-serialisable fields, with the derived ``tilt_deg`` and ``slope``."""

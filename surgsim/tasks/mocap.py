@@ -684,6 +684,7 @@ def tie_light_knot(
     tries: int = 1,
     progress: bool | None = None,
     config: LightConfig | None = None,
+    scene: LightScene | None = None,
 ) -> LightKnotResult:
     """Tie the scripted knot in the light scene of episode ``seed`` and score it.
 
@@ -697,7 +698,8 @@ def tie_light_knot(
     simulator and try each throw again until it reads as it should
     (:func:`surgsim.tasks.lookahead.tie_with_lookahead`). ``config`` gives the scene instead
     (e.g. an eval episode's, :func:`surgsim.evaluation.backends.light_config`); ``seed`` still
-    seeds the plan.
+    seeds the plan. ``scene``: tie in this scene, in its start state, instead of building one
+    (e.g. with forces applied to its bodies); not with ``config``.
     """
     if not isinstance(tries, int) or tries < 1:
         raise SurgsimError(f"tie_light_knot: tries {tries!r}, expected an integer >= 1")
@@ -706,8 +708,11 @@ def tie_light_knot(
             f"tie_light_knot: tries {tries} looks ahead; it does not combine with closed_loop, "
             "rewinds or reseed"
         )
+    if scene is not None and config is not None:
+        raise SurgsimError("tie_light_knot: give the scene or its config, not both")
     base = dataclasses.replace(params or KnotParams(), seed=seed)
-    scene = LightScene(varied_config(seed, vary) if config is None else config)
+    if scene is None:
+        scene = LightScene(varied_config(seed, vary) if config is None else config)
     used: tuple[int, ...] = ()
     reading = None  # the looking-ahead expert's own score of its last try, where it made one
     if tries != 1:
