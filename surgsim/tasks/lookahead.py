@@ -39,7 +39,7 @@ from surgsim.tasks.mocap import (
 )
 from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
 
-__all__ = ["LookaheadRun", "Reading", "final_reading", "final_score", "tie_with_lookahead"]
+__all__ = ["LookaheadRun", "Reading", "final_score", "tie_with_lookahead"]
 
 
 def _first_phase(knot: ScriptedKnot, k: int) -> str:
@@ -84,16 +84,6 @@ def final_score(scene: LightScene, pull_test: bool) -> Reading | None:
         return None
     finally:
         scene.restore(saved)
-
-
-def final_reading(scene: LightScene, target: str, pull_test: bool) -> bool:
-    """Whether the knot, scored by :func:`final_score`, reads as ``target`` and, with
-    ``pull_test``, holds the pull test. The scene is returned to its moment before."""
-    return _accepts(final_score(scene, pull_test), target)
-
-
-def _accepts(reading: Reading | None, target: str) -> bool:
-    return reading is not None and reading[1] == target and reading[2] is not False
 
 
 def tie_with_lookahead(
@@ -198,7 +188,7 @@ def tie_with_lookahead(
                 ok = True  # kept whatever it reads
             elif k == n - 1:
                 reading = final_score(scene, pull_test)
-                ok = _accepts(reading, name)
+                ok = reading is not None and reading[1] == name and reading[2] is not False
             else:
                 ok = _reads(scene, name)
             if ok:
