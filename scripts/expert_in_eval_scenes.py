@@ -45,12 +45,12 @@ PARTS = ("tail", "long", "free")
 
 def _part_bodies(scene, part: str) -> list[int]:
     """Body ids of one of :data:`PARTS` of the light scene's suture."""
-    from surgsim.tasks.mocap import STRAND_OFFSET
+    from surgsim.tasks.mocap import STRAND_OFFSET, TAIL_OFFSET, grasp_vertices
 
     m, suture = scene.model, scene.suture
     vertices = [m.body(name).id for name in suture.vertex_bodies]
     exit_vertex = suture.held_vertices[-1]
-    held = exit_vertex + round(STRAND_OFFSET / suture.config.edge_length)
+    held, _ = grasp_vertices(scene, STRAND_OFFSET, TAIL_OFFSET)  # the left jaws' vertex
     if part == "tail":
         return vertices[: suture.held_vertices[0]]
     if part == "long":

@@ -36,6 +36,7 @@ __all__ = [
     "LightKnotResult",
     "crossings",
     "execute_plan",
+    "grasp_vertices",
     "held_thread_vertex",
     "light_knot_plan",
     "long_end_offset",
@@ -216,6 +217,14 @@ SETTLE_S = 1.0
 STRAND_OFFSET, TAIL_OFFSET = 0.050, 0.0015
 
 
+def grasp_vertices(scene: LightScene, strand_offset: float, tail_offset: float) -> tuple[int, int]:
+    """The thread vertices the scripted hands take: the long end's, ``strand_offset`` (m) of
+    thread from the tissue exit, and the tail's, ``tail_offset`` from its end (unchecked)."""
+    edge = scene.suture.config.edge_length
+    exit_vertex = scene.suture.held_vertices[-1]
+    return exit_vertex + round(strand_offset / edge), max(1, round(tail_offset / edge))
+
+
 def _plan_inputs(
     scene: LightScene, strand_offset: float, tail_offset: float
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -223,10 +232,8 @@ def _plan_inputs(
     start state."""
     m, d = scene.model, scene.data
     pts = scene.suture.start_points
-    edge = scene.suture.config.edge_length
     exit_vertex = scene.suture.held_vertices[-1]
-    k = exit_vertex + round(strand_offset / edge)
-    j = max(1, round(tail_offset / edge))
+    k, j = grasp_vertices(scene, strand_offset, tail_offset)
     if not exit_vertex < k < len(pts) - 1 or not 0 < j < scene.suture.held_vertices[0]:
         raise SurgsimError(
             f"light_knot_plan: strand_offset {strand_offset} m or tail_offset {tail_offset} m "
