@@ -8,7 +8,7 @@ import pytest
 
 from surgsim.errors import SurgsimError
 from surgsim.sim.grasp import Grasp, GraspConfig
-from surgsim.sim.light import LightScene
+from surgsim.sim.light import LightConfig, LightScene
 
 DOWN = np.array([0.0, 1.0, 0.0, 0.0])  # tool +z pointing down (180 degrees about x)
 
@@ -151,4 +151,50 @@ def test_bad_names_and_config_are_rejected() -> None:
         )
     with pytest.raises(SurgsimError, match=r"GraspConfig\.tolerance"):
         GraspConfig(tolerance=-1.0)
+    with pytest.raises(SurgsimError, match=r"GraspConfig\.keep_jaw_contacts"):
+        GraspConfig(keep_jaw_contacts=1)  # type: ignore[arg-type]
     assert isinstance(scene.model, mujoco.MjModel)
+
+
+def _jaw_contacts(scene: LightScene, side: str) -> int:
+    """Contacts of ``side``'s jaw geoms (with anything) in the current step."""
+    m, d = scene.model, scene.data
+    jaws = {m.geom(f"{side}/jaw_left").id, m.geom(f"{side}/jaw_right").id}
+    pairs = d.contact.geom[: d.ncon]
+    return int(sum(int(a in jaws or b in jaws) for a, b in pairs))
+
+
+@pytest.mark.parametrize("keep", [False, True])
+def test_jaws_touch_the_thread_while_holding_only_when_kept(keep: bool) -> None:
+    """The right jaws take the tail and lift it 1 cm. By default their contacts are off while
+    they hold (no contact at all); with ``keep_jaw_contacts`` the thread beside the held vertex
+    touches them, and the grasp holds as firmly (slip under 1 mm, the state finite)."""
+    scene = LightScene(LightConfig(grasp=GraspConfig(keep_jaw_contacts=keep)))
+    m, d = scene.model, scene.data
+    bits = m.geom_contype[m.geom("right/jaw_left").id]
+    tail = scene.thread_points()[8]
+    scene.set_gripper("right", tail + np.array([0, 0, 0.01]), DOWN, 1.0)
+    scene.step(50)
+    _move(scene, "right", tail + np.array([0, 0, 0.0005]), 1.0, 0.3)
+    _move(scene, "right", tail + np.array([0, 0, 0.0005]), 0.0, 0.15)
+    held = scene.grasps["right"].held(m, d)
+    assert held is not None and held.kind == "thread"
+    body = m.body(scene.suture.vertex_bodies[held.vertex]).id
+    tip = m.site("right/tool_tip").id
+    offset = d.xpos[body] - d.site_xpos[tip]
+    touching, slip = 0, 0.0
+    mocap = m.body("right/target").mocapid[0]
+    start = d.mocap_pos[mocap].copy()
+    for k in range(1, 501):  # lift 1 cm in 0.5 s
+        scene.set_gripper("right", start + np.array([0, 0, 0.01 * k / 500]), DOWN, 0.0)
+        scene.step()
+        touching += _jaw_contacts(scene, "right")
+        slip = max(slip, float(np.linalg.norm(d.xpos[body] - d.site_xpos[tip] - offset)))
+    assert np.all(np.isfinite(scene.thread_points()))
+    assert slip < 0.001
+    if keep:
+        assert m.geom_contype[m.geom("right/jaw_left").id] == bits
+        assert touching > 0
+    else:
+        assert m.geom_contype[m.geom("right/jaw_left").id] == 0
+        assert touching == 0

@@ -143,7 +143,9 @@ def test_plan_feasibility_flags_jaws_pointing_back_along_the_shaft() -> None:
     reason="open (issue 5): the tie that forms a knot holds the long end taut and low across "
     "the bite with both instruments' jaws pointing along it, nearly level; from the ribcage "
     "ports the instruments come in 30-60 degrees from vertical and the wrists bend at most 75 "
-    "degrees, so those targets are clamped and the robots cannot tie it yet",
+    "degrees, so those targets are clamped and the robots cannot tie it yet; nor could other "
+    "wrists, as the right jaws' wind about the long end needs both instruments through one port "
+    "(docs/knot_notes.md, 'A tie through two ports')",
 )
 def test_the_scripted_plan_is_within_the_instruments_reach() -> None:
     """In the robots' knot scene every target of the scripted square knot lies inside both

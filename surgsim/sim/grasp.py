@@ -39,17 +39,29 @@ class GraspConfig:
         closed_below: mean jaw opening (rad, over the jaw joints) below which the jaws count as
             closed (jaws closed on a thread or needle stop a little open).
         timeconst: ``solref`` time constant of the grasp equalities (s).
+        keep_jaw_contacts: keep the jaws' contacts while they hold something. By default they
+            stop colliding while they hold (a held thread pressed by the jaws fights the
+            constraint that holds it); but then every other part of the thread that lies on
+            the jaws falls through them as they close, such as a loop wound about the jaws
+            before they take the tail (the instrument tie; docs/knot_notes.md, "A tie through
+            two ports").
     """
 
     tolerance: float = 0.003
     closed_below: float = 0.1
     timeconst: float = 0.001
+    keep_jaw_contacts: bool = False
 
     def __post_init__(self) -> None:
         for field in ("tolerance", "closed_below", "timeconst"):
             value = getattr(self, field)
             if not np.isfinite(value) or value <= 0:
                 raise SurgsimError(f"GraspConfig.{field}: expected a positive number, got {value}")
+        if not isinstance(self.keep_jaw_contacts, bool):
+            raise SurgsimError(
+                "GraspConfig.keep_jaw_contacts: expected True or False, got "
+                f"{self.keep_jaw_contacts!r}"
+            )
 
 
 class Held(NamedTuple):
@@ -143,7 +155,8 @@ class Grasp:
         needle_site: the needle's grasp site (the needle is grasped when it is the nearer).
         jaw_geoms: geoms whose contacts are switched off while something is held (the
             constraint holds it; jaws pressing on a held thread fight the constraint and make
-            the thread's solve ill-conditioned). Their collision bits are restored on release.
+            the thread's solve ill-conditioned), unless ``config.keep_jaw_contacts``. Their
+            collision bits are restored on release.
         config: tolerances; defaults to :class:`GraspConfig()`.
     """
 
@@ -257,7 +270,7 @@ class Grasp:
             self._collide(model, True)
 
     def _collide(self, model: mujoco.MjModel, on: bool) -> None:
-        if on:
+        if on or self.config.keep_jaw_contacts:
             model.geom_contype[self._geoms] = self._bits[0]
             model.geom_conaffinity[self._geoms] = self._bits[1]
         else:
