@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from surgsim.errors import SurgsimError
-from surgsim.sim.grasp import Grasp, GraspConfig
+from surgsim.sim.grasp import Grasp, GraspConfig, Held
 from surgsim.sim.light import LightConfig, LightScene
 
 DOWN = np.array([0.0, 1.0, 0.0, 0.0])  # tool +z pointing down (180 degrees about x)
@@ -24,17 +24,23 @@ def _move(scene: LightScene, side: str, target: np.ndarray, jaw: float, seconds:
         scene.step()
 
 
-@pytest.fixture(scope="module")
-def grasped() -> tuple[LightScene, int, dict[str, float]]:
-    """Right gripper grasps the tail, lifts it 2 cm, then holds it under a 1 N pull."""
-    scene = LightScene()
-    m, d = scene.model, scene.data
+def _take_tail(scene: LightScene) -> Held | None:
+    """The right jaws, pointing down and open, go to 1 cm above tail vertex 8, descend onto it
+    and close; returns what they hold."""
     tail = scene.thread_points()[8]
     scene.set_gripper("right", tail + np.array([0, 0, 0.01]), DOWN, 1.0)
     scene.step(50)
     _move(scene, "right", tail + np.array([0, 0, 0.0005]), 1.0, 0.3)
     _move(scene, "right", tail + np.array([0, 0, 0.0005]), 0.0, 0.15)
-    held = scene.grasps["right"].held(m, d)
+    return scene.grasps["right"].held(scene.model, scene.data)
+
+
+@pytest.fixture(scope="module")
+def grasped() -> tuple[LightScene, int, dict[str, float]]:
+    """Right gripper grasps the tail, lifts it 2 cm, then holds it under a 1 N pull."""
+    scene = LightScene()
+    m, d = scene.model, scene.data
+    held = _take_tail(scene)
     vertex = held.vertex if held is not None else -1
     figures: dict[str, float] = {"held_kind": held.kind if held else ""}
     body = m.body(scene.suture.vertex_bodies[max(vertex, 0)]).id
@@ -172,12 +178,7 @@ def test_jaws_touch_the_thread_while_holding_only_when_kept(keep: bool) -> None:
     scene = LightScene(LightConfig(grasp=GraspConfig(keep_jaw_contacts=keep)))
     m, d = scene.model, scene.data
     bits = m.geom_contype[m.geom("right/jaw_left").id]
-    tail = scene.thread_points()[8]
-    scene.set_gripper("right", tail + np.array([0, 0, 0.01]), DOWN, 1.0)
-    scene.step(50)
-    _move(scene, "right", tail + np.array([0, 0, 0.0005]), 1.0, 0.3)
-    _move(scene, "right", tail + np.array([0, 0, 0.0005]), 0.0, 0.15)
-    held = scene.grasps["right"].held(m, d)
+    held = _take_tail(scene)
     assert held is not None and held.kind == "thread"
     body = m.body(scene.suture.vertex_bodies[held.vertex]).id
     tip = m.site("right/tool_tip").id
