@@ -55,8 +55,7 @@ def _part_bodies(scene, part: str) -> list[int]:
         return vertices[: suture.held_vertices[0]]
     if part == "long":
         return vertices[exit_vertex + 1 : held + 1]
-    needle = [b for b in range(m.nbody) if m.body(b).name.endswith("needle")]
-    return vertices[held + 1 :] + needle
+    return [*vertices[held + 1 :], m.body(suture.needle_body).id]
 
 
 def tie_in_episode(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import mujoco
 import numpy as np
 import pytest
@@ -35,6 +37,31 @@ def _take_tail(scene: LightScene) -> Held | None:
     return scene.grasps["right"].held(scene.model, scene.data)
 
 
+def _lift(
+    scene: LightScene,
+    body: int,
+    height: float,
+    steps: int,
+    on_step: Callable[[], None] | None = None,
+) -> tuple[float, np.ndarray]:
+    """Raise the right jaws (pointing down, closed) by ``height`` m over ``steps`` physics steps.
+
+    Returns the largest slip of vertex ``body`` from where the jaws held it (m) and that
+    offset from the tip site (3,) at the start; ``on_step`` runs after each step."""
+    m, d = scene.model, scene.data
+    tip = m.site("right/tool_tip").id
+    offset = d.xpos[body] - d.site_xpos[tip]
+    start = d.mocap_pos[m.body("right/target").mocapid[0]].copy()
+    slip = 0.0
+    for k in range(1, steps + 1):
+        scene.set_gripper("right", start + np.array([0, 0, height * k / steps]), DOWN, 0.0)
+        scene.step()
+        if on_step is not None:
+            on_step()
+        slip = max(slip, float(np.linalg.norm(d.xpos[body] - d.site_xpos[tip] - offset)))
+    return slip, offset
+
+
 @pytest.fixture(scope="module")
 def grasped() -> tuple[LightScene, int, dict[str, float]]:
     """Right gripper grasps the tail, lifts it 2 cm, then holds it under a 1 N pull."""
@@ -45,15 +72,7 @@ def grasped() -> tuple[LightScene, int, dict[str, float]]:
     figures: dict[str, float] = {"held_kind": held.kind if held else ""}
     body = m.body(scene.suture.vertex_bodies[max(vertex, 0)]).id
     tip = m.site("right/tool_tip").id
-    offset = d.xpos[body] - d.site_xpos[tip]
-    lift_err = 0.0
-    mocap = m.body("right/target").mocapid[0]
-    start = d.mocap_pos[mocap].copy()
-    for k in range(1, 1001):  # lift 2 cm in 1 s
-        scene.set_gripper("right", start + np.array([0, 0, 0.02 * k / 1000]), DOWN, 0.0)
-        scene.step()
-        lift_err = max(lift_err, float(np.linalg.norm(d.xpos[body] - d.site_xpos[tip] - offset)))
-    figures["lift_slip"] = lift_err
+    figures["lift_slip"], offset = _lift(scene, body, 0.02, 1000)  # 2 cm in 1 s
     # 1 N on the tail end, horizontally away from the bite, ramped over 0.5 s (a step would
     # whip the thread, design.md), then held for 0.5 s.
     end = m.body(scene.suture.vertex_bodies[0]).id
@@ -176,26 +195,18 @@ def test_jaws_touch_the_thread_while_holding_only_when_kept(keep: bool) -> None:
     they hold (no contact at all); with ``keep_jaw_contacts`` the thread beside the held vertex
     touches them, and the grasp holds as firmly (slip under 1 mm, the state finite)."""
     scene = LightScene(LightConfig(grasp=GraspConfig(keep_jaw_contacts=keep)))
-    m, d = scene.model, scene.data
+    m = scene.model
     bits = m.geom_contype[m.geom("right/jaw_left").id]
     held = _take_tail(scene)
     assert held is not None and held.kind == "thread"
     body = m.body(scene.suture.vertex_bodies[held.vertex]).id
-    tip = m.site("right/tool_tip").id
-    offset = d.xpos[body] - d.site_xpos[tip]
-    touching, slip = 0, 0.0
-    mocap = m.body("right/target").mocapid[0]
-    start = d.mocap_pos[mocap].copy()
-    for k in range(1, 501):  # lift 1 cm in 0.5 s
-        scene.set_gripper("right", start + np.array([0, 0, 0.01 * k / 500]), DOWN, 0.0)
-        scene.step()
-        touching += _jaw_contacts(scene, "right")
-        slip = max(slip, float(np.linalg.norm(d.xpos[body] - d.site_xpos[tip] - offset)))
+    touching = []
+    slip, _ = _lift(scene, body, 0.01, 500, lambda: touching.append(_jaw_contacts(scene, "right")))
     assert np.all(np.isfinite(scene.thread_points()))
     assert slip < 0.001
     if keep:
         assert m.geom_contype[m.geom("right/jaw_left").id] == bits
-        assert touching > 0
+        assert sum(touching) > 0
     else:
         assert m.geom_contype[m.geom("right/jaw_left").id] == 0
-        assert touching == 0
+        assert sum(touching) == 0
