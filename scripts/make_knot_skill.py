@@ -6,10 +6,10 @@ Everything goes through the ``surgsim`` CLI, so the skill's README can list the 
    for seeds ``FIRST .. FIRST+EPISODES-1`` (tissue pose, tremor and timing drawn per seed);
    ``record.json`` says which tied the square knot and held the pull test.
 2. ``surgsim learn`` on the successful demonstrations only: the skill (``OUT``), and a one-shot
-   skill from the first success alone (``WORK/one_shot``). Each skill folder gets the
-   demonstration its sequence replays (``reference.npz``: orientations, grips, timing), that
-   demonstration's stitch pose (``fixtures.json``) and the policy parameters
-   (``policy.json``).
+   skill from the first success alone, or from ``--one-shot-seed``'s (``WORK/one_shot``).
+   Each skill folder gets the demonstration its sequence replays (``reference.npz``:
+   orientations, grips, timing), that demonstration's stitch pose (``fixtures.json``) and the
+   policy parameters (``policy.json``).
 3. Checks in each skill's own scene (``surgsim rollout --backend light --own-scene``): the
    reference demonstration replayed (the control: it must tie as when recorded) and the skill.
 4. With ``--eval N``: ``surgsim eval --backend light`` over N randomised episodes, for the
@@ -229,6 +229,12 @@ def main(argv: list[str] | None = None) -> int:
         help="... of the skill's reference demonstration replayed, demos' family (the control)",
     )
     parser.add_argument("--eval-seed", type=int, default=0, help="eval seed (0)")
+    parser.add_argument(
+        "--one-shot-seed",
+        type=int,
+        default=None,
+        help="learn the one-shot skill from this recorded seed (default: the first that tied)",
+    )
     parser.add_argument("--force", action="store_true", help="overwrite OUT and WORK")
     args = parser.parse_args(argv)
     for name, least in (("episodes", 1), ("tries", 1), ("first", 0)):
@@ -247,8 +253,14 @@ def main(argv: list[str] | None = None) -> int:
         raise SystemExit("make_knot_skill: no successful demonstration to learn from")
     config = ["--config", str(args.config)] if args.config is not None else []
     one_shot = args.work / "one_shot"
-    _surgsim(["learn", good[0]["file"], "--out", str(one_shot), "--force", *config], log)
-    one_ref = _finish_skill(one_shot, good[:1])
+    chosen = [e for e in good if args.one_shot_seed in (None, e["seed"])][:1]
+    if not chosen:
+        raise SystemExit(
+            f"make_knot_skill: --one-shot-seed {args.one_shot_seed}: expected one of the seeds "
+            f"that tied and held, {[e['seed'] for e in good]}"
+        )
+    _surgsim(["learn", chosen[0]["file"], "--out", str(one_shot), "--force", *config], log)
+    one_ref = _finish_skill(one_shot, chosen)
     if args.out.exists():
         shutil.rmtree(args.out)  # no stale files of an earlier skill
     _surgsim(["learn", *[e["file"] for e in good], "--out", str(args.out), "--force", *config], log)
