@@ -240,6 +240,9 @@ def main(argv: list[str] | None = None) -> int:
     for name, least in (("episodes", 1), ("tries", 1), ("first", 0)):
         if getattr(args, name) < least:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
+    last = args.first + args.episodes - 1
+    if args.one_shot_seed is not None and not args.first <= args.one_shot_seed <= last:
+        parser.error(f"--one-shot-seed: expected a recorded seed, {args.first}..{last}")
     for folder in (args.out, args.work):
         if folder.exists() and any(folder.iterdir()) and not (args.force or args.reuse):
             parser.error(f"{folder} exists and is not empty; pass --force to overwrite")
@@ -253,7 +256,10 @@ def main(argv: list[str] | None = None) -> int:
         raise SystemExit("make_knot_skill: no successful demonstration to learn from")
     config = ["--config", str(args.config)] if args.config is not None else []
     one_shot = args.work / "one_shot"
-    chosen = [e for e in good if args.one_shot_seed in (None, e["seed"])][:1]
+    if args.one_shot_seed is None:
+        chosen = good[:1]
+    else:
+        chosen = [e for e in good if e["seed"] == args.one_shot_seed]
     if not chosen:
         raise SystemExit(
             f"make_knot_skill: --one-shot-seed {args.one_shot_seed}: expected one of the seeds "
