@@ -1,7 +1,8 @@
 """``scripts/make_knot_skill.py``'s one-shot choice (``--one-shot-seed``): it learns from that
-seed's demonstration, which reproduces the shipped one-shot skill, and refuses seeds it cannot
-use. Recordings are stood in for by the shipped skills' reference demonstrations (seed 0's is
-``skills/knot``'s, seed 1's ``skills/knot_one_shot``'s), reused as an earlier run's."""
+seed's demonstration, which reproduces the shipped one-shot skill (to rounding), and refuses
+seeds it cannot use. Recordings are stood in for by the shipped skills' reference
+demonstrations (seed 0's is ``skills/knot``'s, seed 1's ``skills/knot_one_shot``'s), reused as
+an earlier run's."""
 
 from __future__ import annotations
 
@@ -9,11 +10,29 @@ import importlib.util
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 SKILLS = ROOT / "skills"
-_FILES = ("skill.json", "arrays.npz", "reference.npz", "fixtures.json", "policy.json")
+
+
+def _assert_same_numbers(a: object, b: object, where: str) -> None:
+    """``a`` and ``b`` (parsed JSON) have the same structure, strings and integers, and floats
+    equal to 1e-9 relative."""
+    assert type(a) is type(b), where
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), where
+        for key in a:
+            _assert_same_numbers(a[key], b[key], f"{where}.{key}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), where
+        for k, (x, y) in enumerate(zip(a, b, strict=True)):
+            _assert_same_numbers(x, y, f"{where}[{k}]")
+    elif isinstance(a, float):
+        assert a == pytest.approx(b, rel=1e-9, abs=1e-12), where
+    else:
+        assert a == b, where
 
 
 @pytest.fixture(scope="module")
@@ -57,8 +76,22 @@ def test_the_one_shot_seed_is_learned_from_and_reproduces_the_shipped_skill(
     _recorded(tmp_path / "work", {0: True, 1: True})
     assert script.main(_args(tmp_path, 1)) == 0
     made = tmp_path / "work" / "one_shot"
-    for name in _FILES:
-        assert (made / name).read_bytes() == (SKILLS / "knot_one_shot" / name).read_bytes(), name
+    shipped = SKILLS / "knot_one_shot"
+    # The inputs are copied as they are; what learning computes agrees to rounding: the last
+    # bits of its linear algebra differ between CPUs (OpenBLAS picks its kernels by the CPU),
+    # 1.5e-11 relative between the machine the skill was made on and an AMD EPYC with AVX2.
+    for name in ("reference.npz", "fixtures.json", "policy.json"):
+        assert (made / name).read_bytes() == (shipped / name).read_bytes(), name
+    _assert_same_numbers(
+        json.loads((made / "skill.json").read_text()),
+        json.loads((shipped / "skill.json").read_text()),
+        "skill.json",
+    )
+    with np.load(made / "arrays.npz") as a, np.load(shipped / "arrays.npz") as b:
+        assert sorted(a.files) == sorted(b.files)
+        for key in a.files:
+            assert a[key].dtype == b[key].dtype and a[key].shape == b[key].shape, key
+            np.testing.assert_allclose(a[key], b[key], rtol=1e-9, atol=1e-12, err_msg=key)
     report = json.loads((tmp_path / "work" / "make_knot_skill.json").read_text())
     assert report["one_shot_seed"] == 1 and report["reference_seed"] == 0
 

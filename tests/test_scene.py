@@ -148,10 +148,12 @@ def test_one_second_of_random_control_stays_sane(variant: str, seed: int) -> Non
             points = thread_points(model, data, scene.suture)
             min_gap = min(min_gap, _segment_distances(points).min())
             # An impact may sink the thread into the pad while its soft contact stops it (about
-            # speed x its 2 ms time constant: the tail whipped onto the pad at step 172 of
-            # (full, 0) sank to 0.6 mm under the surface and was out 20 ms later); passing
-            # through would take it far deeper, and it must not stay in.
-            assert not np.any(_inside_tissue(scene, data, points[free], depth=0.0008)), step
+            # speed x its 2 ms time constant: the tail whipped onto the pad at step 170 of
+            # (full, 0) sank 0.6 mm under the surface on one machine and 1.0 mm on another,
+            # AMD EPYC with AVX2, where the run's chaos starts from other last bits of the
+            # arithmetic, and was out 20 ms later); passing through the 8 mm pad would take it
+            # far deeper, and it must not stay in.
+            assert not np.any(_inside_tissue(scene, data, points[free], depth=0.0015)), step
     points = thread_points(model, data, scene.suture)
     assert not np.any(_inside_tissue(scene, data, points[free]))
     assert np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
