@@ -19,7 +19,8 @@ level scene, turned (the scene's start state turns with its tissue), so it tells
 does through gravity from anything else it changes. ``--slope-on PART`` then puts the tilt's
 in-plane gravity back on one part of the suture as an applied force (the tail, the long end up
 to the left jaws' grasp, or the rest of the long end with the needle), to tell which part the
-tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot.
+tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot; ``--lift-swing MM``
+swings the right jaws sideways in the first throw's lift (``KnotParams.lift_swing``).
 
 One JSON line per episode, then the totals. On 2026-12-18 (MuJoCo 4.1.0, the needle's start
 turned with the tissue), the first 20 of ``--seed 0`` tied 9 as drawn and 17 with ``--rot-range
@@ -65,6 +66,7 @@ def tie_in_episode(
     gravity_with_tissue: bool = False,
     first_wind: int = 1,
     slope_on: str | None = None,
+    lift_swing: float = 0.0,
 ) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored; with
     ``gravity_with_tissue``, gravity is turned with the tissue (the level scene, turned).
@@ -94,7 +96,8 @@ def tie_in_episode(
         for b in _part_bodies(scene, slope_on):
             weight = (1.0 - m.body_gravcomp[b]) * m.body_mass[b]  # what gravity acts on
             d.xfrc_applied[b, :3] = weight * (real - turned)
-    result = tie_light_knot(index, KnotParams(first_wind=first_wind), scene=scene, progress=False)
+    params = KnotParams(first_wind=first_wind, lift_swing=lift_swing)
+    result = tie_light_knot(index, params, scene=scene, progress=False)
     return {
         "index": index,
         "obstacle": spec.obstacle is not None,
@@ -132,6 +135,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--first-wind", type=int, choices=(1, -1), default=1, help="the first throw's winding"
     )
+    parser.add_argument(
+        "--lift-swing",
+        type=float,
+        default=0.0,
+        help="the right jaws' swing to the stitch's +y in the first throw's lift (mm; 0 none)",
+    )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
     if args.slope_on is not None and not args.gravity_with_tissue:
@@ -153,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
         gravity_with_tissue=args.gravity_with_tissue,
         first_wind=args.first_wind,
         slope_on=args.slope_on,
+        lift_swing=args.lift_swing / 1000.0,
     )
     indices = args.only if args.only is not None else range(args.first, args.first + args.episodes)
     results = []
@@ -169,6 +179,7 @@ def main(argv: list[str] | None = None) -> int:
         "gravity_with_tissue": args.gravity_with_tissue,
         "slope_on": args.slope_on,
         "first_wind": args.first_wind,
+        "lift_swing_mm": args.lift_swing,
         "versions": software_versions(),
     }
     print(json.dumps(total))

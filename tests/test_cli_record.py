@@ -46,6 +46,9 @@ def test_record_one_throw_writes_a_demonstration_and_a_summary(
         (["--speed", "0"], "--speed"),
         (["--tries", "0"], "--tries"),
         (["--tries", "2"], "--scene light"),
+        (["--lift-swing", "20", "--scene", "light"], "--lift-swing"),
+        (["--lift-swing", "nan", "--scene", "light"], "--lift-swing"),
+        (["--lift-swing", "5"], "--scene light"),
     ],
 )
 def test_record_bad_arguments_exit_2(
@@ -76,7 +79,7 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
     out = tmp_path / "light"
     args = ["record", "--scene", "light", "--episodes", "1", "--out", str(out)]
     extra = ["--throws", "half", "--speed", "2", "--no-pull-test", "--no-progress", "--json",
-             "--first-wind", "-1"]  # fmt: skip
+             "--first-wind", "-1", "--lift-swing", "3"]  # fmt: skip
     assert main([*args, *extra]) == 0
     summary = json.loads(capsys.readouterr().out)
     episode = summary["per_episode"][0]
@@ -90,6 +93,7 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
         "throws": ["half"],
         "speed": 2.0,
         "first_wind": -1,
+        "lift_swing_mm": 3.0,
         "tries": 1,
         "pull_test": False,
     }

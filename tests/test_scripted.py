@@ -126,6 +126,8 @@ def test_a_surgeons_throw_winds_twice() -> None:
         ({"speed": 0.0}, r"KnotParams\.speed"),
         ({"tremor": 0.01}, r"KnotParams\.tremor"),
         ({"dwell": (0.5, 0.1)}, r"KnotParams\.dwell"),
+        ({"lift_swing": 0.02}, r"KnotParams\.lift_swing"),
+        ({"lift_swing": float("nan")}, r"KnotParams\.lift_swing"),
     ],
 )
 def test_bad_params_are_rejected(changes: dict[str, object], message: str) -> None:
@@ -170,3 +172,30 @@ def test_wrap_shift_moves_only_that_throws_wind_and_what_follows() -> None:
     assert np.median(np.linalg.norm(radial, axis=1)) == pytest.approx(radius, abs=0.0006)
     with pytest.raises(SurgsimError, match="wrap_circle: throw 2"):
         wrap_circle(params, 2)
+
+
+def test_lift_swing_bows_only_the_right_hands_first_lift_to_the_stitch_y() -> None:
+    """The swing breaks the tail buckle's tie-break (docs/knot_notes.md): the right jaws bow to
+    the stitch frame's +y by the swing during the first throw's lift and nowhere else."""
+    from surgsim.tasks.scripted import _quat2mat
+
+    quat = (0.9659, 0.0, 0.0, 0.2588)  # turned 30 deg: the bow is in the stitch frame
+    common = {"stitch_quat": quat, "seed": 5, "tremor": 0.0}
+    plain, swung = _plan(**common), _plan(**common, lift_swing=0.005)
+    lift = next(p for p in plain.phases if p.name == "throw0/lift")
+    assert list(plain.phases) == list(swung.phases)  # the same timing
+    a, b = plain.plan.arms["right"], swung.plan.arms["right"]
+    during = (a.t > lift.start) & (a.t < lift.end)
+    np.testing.assert_array_equal(a.position[~during], b.position[~during])
+    np.testing.assert_array_equal(
+        plain.plan.arms["left"].position, swung.plan.arms["left"].position
+    )
+    # Each swung point is the straight lift's chord plus a bow along the stitch frame's y.
+    rot = _quat2mat(np.asarray(quat))
+    start, end = a.position[during][0], a.position[during][-1]
+    basis = np.stack([end - start, rot[:, 1]], axis=1)  # (3, 2): along the chord, stitch y
+    coef, *_ = np.linalg.lstsq(basis, (b.position[during] - start).T, rcond=None)
+    np.testing.assert_allclose(basis @ coef, (b.position[during] - start).T, atol=2e-4)
+    bow = coef[1]
+    assert bow.max() == pytest.approx(0.005, rel=0.05)
+    assert bow.min() > -2e-4  # to +y only

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -44,6 +45,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         choices=(1, -1),
         help="winding direction of the first throw, 1 or -1 (the later throws alternate, so "
         "either ties the square knot, one the mirror image of the other's hand motions)",
+    )
+    parser.add_argument(
+        "--lift-swing",
+        type=float,
+        default=0.0,
+        help="the right jaws' swing to the stitch's +y in the first throw's lift, mm (0: none; "
+        "KnotParams.lift_swing)",
     )
     parser.add_argument(
         "--no-pull-test", action="store_true", help="skip the security pull test (faster)"
@@ -89,6 +97,10 @@ def run(args: argparse.Namespace) -> int:
         )
     if not args.speed > 0:
         raise SurgsimError(f"--speed: {args.speed}, expected a positive scale")
+    if not (math.isfinite(args.lift_swing) and abs(args.lift_swing) <= 15.0):
+        raise SurgsimError(f"--lift-swing: {args.lift_swing}, expected -15 .. 15 mm")
+    if args.lift_swing and args.scene != "light":
+        raise SurgsimError("--lift-swing: measured in the light scene only (pass --scene light)")
     if args.tries < 1:
         raise SurgsimError(f"--tries: {args.tries}, expected at least 1")
     if args.tries > 1 and args.scene != "light":
@@ -157,7 +169,12 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
     from surgsim.tasks.mocap import tie_light_knot
     from surgsim.tasks.scripted import KnotParams
 
-    params = KnotParams(throws=throws, speed=args.speed, first_wind=args.first_wind)
+    params = KnotParams(
+        throws=throws,
+        speed=args.speed,
+        first_wind=args.first_wind,
+        lift_swing=args.lift_swing / 1000.0,
+    )
     out.mkdir(parents=True, exist_ok=True)
     log = sys.stderr if args.json else sys.stdout
     episodes = []
@@ -198,6 +215,7 @@ def _finish(
         "throws": list(throws),
         "speed": args.speed,
         "first_wind": args.first_wind,
+        "lift_swing_mm": args.lift_swing,
         "tries": args.tries,
         "pull_test": not args.no_pull_test,
     }

@@ -797,6 +797,12 @@ def main(argv: list[str] | None = None) -> int:
         default=1,
         help="look ahead: most tries per throw, each from the moment before it (1: open loop)",
     )
+    parser.add_argument(
+        "--lift-swing",
+        type=float,
+        default=0.0,
+        help="the right jaws' swing to the stitch's +y in the first throw's lift (mm; 0 none)",
+    )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
     if args.tries > 1 and (args.closed_loop or args.rewinds or args.reseed):
@@ -805,7 +811,10 @@ def main(argv: list[str] | None = None) -> int:
         if getattr(args, name) < least:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     throws = tuple(t for t in args.throws.split(",") if t)
-    params = KnotParams(throws=throws)  # validates
+    try:
+        params = KnotParams(throws=throws, lift_swing=args.lift_swing / 1000.0)  # validates
+    except SurgsimError as exc:
+        parser.error(str(exc))
     tie = functools.partial(
         tie_light_knot,
         params=params,

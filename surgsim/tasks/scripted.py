@@ -89,6 +89,13 @@ class KnotParams:
         dwell: (min, max) extra hold at precise points (s).
         start_left: (3,) start tip position of the left gripper (world, m) or ``None`` for the
             scene's start; ``start_right`` likewise.
+        lift_swing: sideways swing of the right jaws during the first throw's lift, to the
+            stitch frame's +y (m): a half sine in time over the lift's first 60 %, 0 = none.
+            The lift pushes the tail together along its length and it buckles; which side is
+            decided at the rounding's scale unless something larger breaks the symmetry. The
+            swing does so in a plan without tremor; with the tremor, the held tail's whip
+            decides instead (docs/knot_notes.md, sessions 15 and 16). An experiment, off by
+            default.
         seed: seed of the variation.
     """
 
@@ -102,6 +109,7 @@ class KnotParams:
     tremor_band: tuple[float, float] = (8.0, 12.0)
     speed_jitter: float = 0.15
     dwell: tuple[float, float] = (0.25, 0.35)
+    lift_swing: float = 0.0
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -131,6 +139,10 @@ class KnotParams:
             )
         if not 0 <= self.dwell[0] <= self.dwell[1]:
             raise SurgsimError(f"KnotParams.dwell: expected 0 <= min <= max s, got {self.dwell!r}")
+        if not np.isfinite(self.lift_swing) or abs(self.lift_swing) > 0.015:
+            raise SurgsimError(
+                f"KnotParams.lift_swing: expected |swing| <= 0.015 m, got {self.lift_swing!r}"
+            )
         if len(self.stitch_pos) != 3 or len(self.stitch_quat) != 4:
             raise SurgsimError("KnotParams.stitch_pos / stitch_quat: expected 3 and 4 numbers")
 
@@ -259,20 +271,30 @@ class _Script:
     poses: dict[str, _Pose]
     rng: np.random.Generator
     params: KnotParams
-    moves: list[tuple[str, float, dict[str, _Pose], dict[str, np.ndarray]]] = field(
-        default_factory=list
-    )
+    moves: list[
+        tuple[
+            str,
+            float,
+            dict[str, _Pose],
+            dict[str, np.ndarray],
+            dict[str, tuple[np.ndarray, float]],
+        ]
+    ] = field(default_factory=list)
 
     def move(
         self,
         name: str,
         duration: float,
         via: dict[str, np.ndarray] | None = None,
+        bow: dict[str, tuple[np.ndarray, float]] | None = None,
         **targets: tuple,
     ) -> None:
         """Move the named grippers to (pos, z_axis, y_hint, closure) targets over ``duration``
         nominal seconds (scaled by speed and jitter); unnamed grippers hold. ``via`` gives a
-        gripper's intermediate positions (k, 3): it then follows that polyline."""
+        gripper's intermediate positions (k, 3): it then follows that polyline. ``bow`` gives
+        a gripper's sideways excursion (3,) (m) and the fraction of the move's time it spans
+        from the move's start: added as a half sine in time, so that it is well under way
+        while the path's own progress (minimum jerk) is still slow."""
         for side in targets:
             if side not in SIDES:
                 raise SurgsimError(f"scripted move {name!r}: unknown gripper {side!r}")
@@ -282,21 +304,23 @@ class _Script:
             z = new[side].quat if z is None else z
             quat = z if y_hint is None else quat_from_axes(z, y_hint)
             new[side] = _Pose(np.asarray(pos, float), quat, float(closure))
-        self.moves.append((name, duration * jitter / self.params.speed, new, dict(via or {})))
+        self.moves.append(
+            (name, duration * jitter / self.params.speed, new, dict(via or {}), dict(bow or {}))
+        )
         self.poses = new
 
     def dwell(self, name: str) -> None:
         """Hold still for a random dwell (precise point)."""
         lo, hi = self.params.dwell
         if hi > 0:
-            self.moves.append((name, float(self.rng.uniform(lo, hi)), dict(self.poses), {}))
+            self.moves.append((name, float(self.rng.uniform(lo, hi)), dict(self.poses), {}, {}))
 
 
 def _sample(
     script: _Script, start: dict[str, _Pose], rot: np.ndarray, origin: np.ndarray
 ) -> tuple[dict[str, ArmTrack], tuple[Phase, ...]]:
     rate = script.params.rate_hz
-    total = sum(d for _, d, _, _ in script.moves)
+    total = sum(move[1] for move in script.moves)
     t = np.arange(0.0, total + 0.5 / rate, 1.0 / rate)
     pos = {s: np.zeros((len(t), 3)) for s in SIDES}
     quat = {s: np.zeros((len(t), 4)) for s in SIDES}
@@ -304,16 +328,20 @@ def _sample(
     phases = []
     t0 = 0.0
     prev = start
-    for name, duration, poses, via in script.moves:
+    for name, duration, poses, via, bow in script.moves:
         t1 = t0 + duration
         sel = (t >= t0 - 1e-12) & (t < t1 - 1e-12) if t1 < total else t >= t0 - 1e-12
-        s = min_jerk(np.clip((t[sel] - t0) / duration, 0.0, 1.0))
+        u = np.clip((t[sel] - t0) / duration, 0.0, 1.0)
+        s = min_jerk(u)
         for side in SIDES:
             a, b = prev[side], poses[side]
             if side in via:
                 pos[side][sel] = _along(np.vstack([a.pos, via[side], b.pos]), s)
             else:
                 pos[side][sel] = a.pos + s[:, None] * (b.pos - a.pos)
+            if side in bow:
+                excursion, span = bow[side]
+                pos[side][sel] += np.sin(np.pi * np.minimum(u / span, 1.0))[:, None] * excursion
             quat[side][sel] = _slerp(a.quat, b.quat, s)
             closure[side][sel] = a.closure + s * (b.closure - a.closure)
         phases.append(Phase(name, t0, t1))
@@ -354,6 +382,11 @@ _WRAP_ADVANCE = 0.0015  # the circle advances this far towards the left jaws, ea
 _TAIL_OUT = np.array([-0.030, 0.0, 0.008])  # the tail is drawn out to the far side
 _LONG_OUT = np.array([0.030, 0.0, 0.008])  # and the long end to the near side
 _TAIL_LAY = np.array([0.045, 0.0, 0.003])  # later throws: the tail laid back on the tissue
+# The first lift's swing (KnotParams.lift_swing) spans this fraction of the lift from its
+# start: the swing that fixed a learned plan (docs/knot_notes.md) spanned the first 2 s of its
+# 3.3 s lift, and in seed 0's plan the tail's buckle grows from under 1 mm to 9 mm in the
+# lift's first 1.6 s.
+_LIFT_SWING_SPAN = 0.6
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -425,7 +458,14 @@ def wrap_circle(params: KnotParams, k: int) -> tuple[np.ndarray, np.ndarray, flo
     return np.asarray(params.stitch_pos, dtype=float) + rot @ centre, rot @ axis, radius
 
 
-def _throw(script: _Script, k: int, wind: int, wraps: int, shift: np.ndarray | None = None) -> None:
+def _throw(
+    script: _Script,
+    k: int,
+    wind: int,
+    wraps: int,
+    shift: np.ndarray | None = None,
+    swing: float = 0.0,
+) -> None:
     """One throw (stitch frame), the right hand holding the tail's end throughout.
 
     The left hand holds the long end taut and low across the bite, over the tail's exit; the
@@ -438,7 +478,8 @@ def _throw(script: _Script, k: int, wind: int, wraps: int, shift: np.ndarray | N
     ``shift`` (3,) moves the circle (stitch frame, m) during the wind, eased in over its first
     quarter turn, where the long end was seen to lie off the planned circle's centre; the moves
     before the wind are unchanged, so a plan re-made with the shift after seeing the thread at
-    the wind's start continues the one being executed.
+    the wind's start continues the one being executed. ``swing`` (m) bows the right hand's lift
+    to +y (:attr:`KnotParams.lift_swing`).
     """
     mirror = np.diag([1.0 if k % 2 == 0 else -1.0, 1.0, 1.0])
     path, axis = _wrap_circle(k, wind, wraps)
@@ -456,7 +497,13 @@ def _throw(script: _Script, k: int, wind: int, wraps: int, shift: np.ndarray | N
         script.move(f"throw{k}/lay", 3.0, right=(mirror @ _TAIL_LAY, lean, _Y, 1.0))
         above = hold + np.array([0.0, 0.0, 0.015])
         script.move(f"throw{k}/carry", 3.0, left=(above, axis, _Y, 1.0))
-    script.move(f"throw{k}/lift", 3.0, left=(hold, axis, _Y, 1.0), right=(lift, axis, _Y, 1.0))
+    script.move(
+        f"throw{k}/lift",
+        3.0,
+        bow={"right": (swing * _Y, _LIFT_SWING_SPAN)} if swing else None,
+        left=(hold, axis, _Y, 1.0),
+        right=(lift, axis, _Y, 1.0),
+    )
     script.move(f"throw{k}/present", 1.0, right=(path[0], axis, _Y, 1.0))
     script.dwell(f"throw{k}/dwell_present")
     script.move(
@@ -523,6 +570,7 @@ def scripted_knot(
     _grasp_from_above(script, "right", "tail", tail, rot.T @ np.asarray(tail_point[1]))
     for k, kind in enumerate(params.throws):
         shift = None if wrap_shift is None else wrap_shift.get(k)
-        _throw(script, k, params.first_wind, THROWS[kind], shift)
+        swing = params.lift_swing if k == 0 else 0.0
+        _throw(script, k, params.first_wind, THROWS[kind], shift, swing)
     tracks, phases = _sample(script, start, rot, origin)
     return ScriptedKnot(Demonstration(tracks, params.rate_hz), phases, params)
