@@ -264,6 +264,18 @@ class _Pose:
     closure: float
 
 
+class _Move(NamedTuple):
+    """One move of a script: its ``name``, ``duration`` (s), the grippers' target ``poses`` and
+    per gripper its ``via`` points (k, 3) and ``bow`` (excursion (3,) m, fraction of the time)
+    (see :meth:`_Script.move`)."""
+
+    name: str
+    duration: float
+    poses: dict[str, _Pose]
+    via: dict[str, np.ndarray]
+    bow: dict[str, tuple[np.ndarray, float]]
+
+
 @dataclass
 class _Script:
     """Builds the plan move by move (stitch frame), sampled later."""
@@ -271,15 +283,7 @@ class _Script:
     poses: dict[str, _Pose]
     rng: np.random.Generator
     params: KnotParams
-    moves: list[
-        tuple[
-            str,
-            float,
-            dict[str, _Pose],
-            dict[str, np.ndarray],
-            dict[str, tuple[np.ndarray, float]],
-        ]
-    ] = field(default_factory=list)
+    moves: list[_Move] = field(default_factory=list)
 
     def move(
         self,
@@ -304,23 +308,23 @@ class _Script:
             z = new[side].quat if z is None else z
             quat = z if y_hint is None else quat_from_axes(z, y_hint)
             new[side] = _Pose(np.asarray(pos, float), quat, float(closure))
-        self.moves.append(
-            (name, duration * jitter / self.params.speed, new, dict(via or {}), dict(bow or {}))
-        )
+        duration = duration * jitter / self.params.speed
+        self.moves.append(_Move(name, duration, new, dict(via or {}), dict(bow or {})))
         self.poses = new
 
     def dwell(self, name: str) -> None:
         """Hold still for a random dwell (precise point)."""
         lo, hi = self.params.dwell
         if hi > 0:
-            self.moves.append((name, float(self.rng.uniform(lo, hi)), dict(self.poses), {}, {}))
+            held = float(self.rng.uniform(lo, hi))
+            self.moves.append(_Move(name, held, dict(self.poses), {}, {}))
 
 
 def _sample(
     script: _Script, start: dict[str, _Pose], rot: np.ndarray, origin: np.ndarray
 ) -> tuple[dict[str, ArmTrack], tuple[Phase, ...]]:
     rate = script.params.rate_hz
-    total = sum(move[1] for move in script.moves)
+    total = sum(move.duration for move in script.moves)
     t = np.arange(0.0, total + 0.5 / rate, 1.0 / rate)
     pos = {s: np.zeros((len(t), 3)) for s in SIDES}
     quat = {s: np.zeros((len(t), 4)) for s in SIDES}
