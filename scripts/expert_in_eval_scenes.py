@@ -154,6 +154,13 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     if args.only is not None and min(args.only) < 0:
         parser.error(f"--only: expected episode numbers >= 0, got {args.only}")
+    from surgsim.errors import SurgsimError
+    from surgsim.tasks.scripted import KnotParams
+
+    try:  # refused here, with the option's name, rather than in every worker
+        KnotParams(first_wind=args.first_wind, lift_swing=args.lift_swing / 1000.0)
+    except SurgsimError as exc:
+        parser.error(f"--lift-swing: {exc}")
     rot = None if args.rot_range is None else tuple(args.rot_range)
     tie = functools.partial(
         tie_in_episode,

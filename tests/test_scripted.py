@@ -175,8 +175,8 @@ def test_wrap_shift_moves_only_that_throws_wind_and_what_follows() -> None:
 
 
 def test_lift_swing_bows_only_the_right_hands_first_lift_to_the_stitch_y() -> None:
-    """The swing breaks the tail buckle's tie-break (docs/knot_notes.md): the right jaws bow to
-    the stitch frame's +y by the swing during the first throw's lift and nowhere else."""
+    """The swing (docs/knot_notes.md, the tail's buckle): the right jaws bow to the stitch
+    frame's +y by the swing during the first throw's lift and nowhere else."""
     from surgsim.tasks.scripted import _quat2mat
 
     quat = (0.9659, 0.0, 0.0, 0.2588)  # turned 30 deg: the bow is in the stitch frame

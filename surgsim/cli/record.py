@@ -97,8 +97,13 @@ def run(args: argparse.Namespace) -> int:
         )
     if not args.speed > 0:
         raise SurgsimError(f"--speed: {args.speed}, expected a positive scale")
-    if not (math.isfinite(args.lift_swing) and abs(args.lift_swing) <= 15.0):
-        raise SurgsimError(f"--lift-swing: {args.lift_swing}, expected -15 .. 15 mm")
+    from surgsim.tasks.scripted import MAX_LIFT_SWING
+
+    limit_mm = 1000.0 * MAX_LIFT_SWING
+    if not (math.isfinite(args.lift_swing) and abs(args.lift_swing) <= limit_mm):
+        raise SurgsimError(
+            f"--lift-swing: {args.lift_swing}, expected -{limit_mm:g} .. {limit_mm:g} mm"
+        )
     if args.lift_swing and args.scene != "light":
         raise SurgsimError("--lift-swing: measured in the light scene only (pass --scene light)")
     if args.tries < 1:

@@ -814,7 +814,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         params = KnotParams(throws=throws, lift_swing=args.lift_swing / 1000.0)  # validates
     except SurgsimError as exc:
-        parser.error(str(exc))
+        parser.error(f"--throws / --lift-swing: {exc}")
     tie = functools.partial(
         tie_light_knot,
         params=params,

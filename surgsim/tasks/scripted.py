@@ -66,6 +66,9 @@ __all__ = [
     "wrap_circle",
 ]
 
+#: Largest |KnotParams.lift_swing| (m): beyond it the swing is no longer a nudge to the lift.
+MAX_LIFT_SWING = 0.015
+
 #: Throw kinds: number of wraps of the long end about the right jaws.
 THROWS = {"half": 1, "surgeon": 2}
 SIDES = ("left", "right")
@@ -139,9 +142,10 @@ class KnotParams:
             )
         if not 0 <= self.dwell[0] <= self.dwell[1]:
             raise SurgsimError(f"KnotParams.dwell: expected 0 <= min <= max s, got {self.dwell!r}")
-        if not np.isfinite(self.lift_swing) or abs(self.lift_swing) > 0.015:
+        if not np.isfinite(self.lift_swing) or abs(self.lift_swing) > MAX_LIFT_SWING:
             raise SurgsimError(
-                f"KnotParams.lift_swing: expected |swing| <= 0.015 m, got {self.lift_swing!r}"
+                f"KnotParams.lift_swing: expected |swing| <= {MAX_LIFT_SWING} m, "
+                f"got {self.lift_swing!r}"
             )
         if len(self.stitch_pos) != 3 or len(self.stitch_quat) != 4:
             raise SurgsimError("KnotParams.stitch_pos / stitch_quat: expected 3 and 4 numbers")
