@@ -20,7 +20,9 @@ does through gravity from anything else it changes. ``--slope-on PART`` then put
 in-plane gravity back on one part of the suture as an applied force (the tail, the long end up
 to the left jaws' grasp, or the rest of the long end with the needle), to tell which part the
 tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot; ``--lift-swing MM``
-swings the right jaws sideways in the first throw's lift (``KnotParams.lift_swing``).
+swings the right jaws sideways in the first throw's lift (``KnotParams.lift_swing``);
+``--resist-rolling`` gives the thread's contacts with the pad rolling friction
+(``resist_rolling_on_pad``: the thread no longer rolls down the tilted pad).
 
 One JSON line per episode, then the totals. On 2026-12-18 (MuJoCo 4.1.0, the needle's start
 turned with the tissue), the first 20 of ``--seed 0`` tied 9 as drawn and 17 with ``--rot-range
@@ -67,11 +69,14 @@ def tie_in_episode(
     first_wind: int = 1,
     slope_on: str | None = None,
     lift_swing: float = 0.0,
+    resist_rolling: bool = False,
 ) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored; with
     ``gravity_with_tissue``, gravity is turned with the tissue (the level scene, turned).
     ``slope_on`` (one of :data:`PARTS`, with ``gravity_with_tissue``) puts the in-plane part of
-    the real gravity back on that part of the suture only, as an applied force."""
+    the real gravity back on that part of the suture only, as an applied force.
+    ``resist_rolling`` gives the thread's contacts with the pad rolling friction
+    (:func:`surgsim.sim.light.resist_rolling_on_pad`)."""
     import dataclasses
 
     import numpy as np
@@ -79,7 +84,7 @@ def tie_in_episode(
     from surgsim.evaluation import EvalConfig, draw_episode
     from surgsim.evaluation.backends import light_config
     from surgsim.policy.fixtures import quat_wxyz_to_matrix
-    from surgsim.sim.light import LightScene
+    from surgsim.sim.light import LightScene, resist_rolling_on_pad
     from surgsim.tasks.mocap import tie_light_knot
     from surgsim.tasks.scripted import KnotParams
 
@@ -91,6 +96,8 @@ def tie_in_episode(
     if gravity_with_tissue:
         scene_config = dataclasses.replace(scene_config, gravity=tuple(float(v) for v in turned))
     scene = LightScene(scene_config)
+    if resist_rolling:
+        resist_rolling_on_pad(scene)
     if slope_on is not None:
         m, d = scene.model, scene.data
         for b in _part_bodies(scene, slope_on):
@@ -141,6 +148,11 @@ def main(argv: list[str] | None = None) -> int:
         default=0.0,
         help="the right jaws' swing to the stitch's +y in the first throw's lift (mm; 0 none)",
     )
+    parser.add_argument(
+        "--resist-rolling",
+        action="store_true",
+        help="give the thread's contacts with the pad rolling friction (an experiment)",
+    )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
     if args.slope_on is not None and not args.gravity_with_tissue:
@@ -170,6 +182,7 @@ def main(argv: list[str] | None = None) -> int:
         first_wind=args.first_wind,
         slope_on=args.slope_on,
         lift_swing=args.lift_swing / 1000.0,
+        resist_rolling=args.resist_rolling,
     )
     indices = args.only if args.only is not None else range(args.first, args.first + args.episodes)
     results = []
@@ -187,6 +200,7 @@ def main(argv: list[str] | None = None) -> int:
         "slope_on": args.slope_on,
         "first_wind": args.first_wind,
         "lift_swing_mm": args.lift_swing,
+        "resist_rolling": args.resist_rolling,
         "versions": software_versions(),
     }
     print(json.dumps(total))

@@ -3,22 +3,14 @@ and its refusal of options that would be ignored."""
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
 from surgsim.sim.light import LightScene
 
-_PATH = Path(__file__).resolve().parents[1] / "scripts" / "expert_in_eval_scenes.py"
-
 
 @pytest.fixture(scope="module")
-def script():
-    spec = importlib.util.spec_from_file_location("expert_in_eval_scenes", _PATH)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def script(load_script):
+    return load_script("expert_in_eval_scenes")
 
 
 def test_the_parts_split_the_suture_outside_the_bite(script) -> None:

@@ -40,6 +40,7 @@ __all__ = [
     "LightConfig",
     "LightScene",
     "build_light_spec",
+    "resist_rolling_on_pad",
     "write_light_xml",
 ]
 
@@ -391,6 +392,38 @@ class LightScene:
         """Thread vertex positions, tail end first: (n, 3) in metres."""
         ids = [self.model.body(b).id for b in self.suture.vertex_bodies]
         return self.data.xpos[ids].copy()
+
+
+#: Rolling friction of the thread on the pad with :func:`resist_rolling_on_pad` (m: resisting
+#: torque per newton of normal force; the thread rolls only on slopes above 0.25 with it).
+PAD_ROLLING_FRICTION = 1e-4
+#: Torsional friction (m) for those contacts: about 0.3 times a 0.1 mm contact patch, instead
+#: of MuJoCo's 5 mm default, which would pin the thread against turning on the pad.
+PAD_TORSIONAL_FRICTION = 3e-5
+
+
+def resist_rolling_on_pad(scene: LightScene) -> None:
+    """Give the thread's contacts with the pad rolling friction (an experiment's option).
+
+    MuJoCo's rod gives each thread edge a twist hinge, and with the shipped contacts (condim 3)
+    only that hinge's inertia and the rod's twist stiffness resist rolling: on the tissue as the
+    eval's episode 1 (seed 0) tilts it, 7.3 degrees, the tail rolls down the slope 0.55 mm in
+    the first second (``scripts/thread_on_slope.py``). This sets the pad's contacts to condim 6
+    (the thread's own stay 3, so its contacts with itself and the jaws are unchanged) with
+    :data:`PAD_ROLLING_FRICTION` and :data:`PAD_TORSIONAL_FRICTION`; the thread then stays put.
+    The needle's contacts with the pad (the only other geom it meets) get condim 6 too, with
+    its coefficients where larger (MuJoCo takes the larger of a pair's). The shipped scene keeps
+    condim 3: with this option the expert tied as many of the issue's first 20 scenes as
+    without it (docs/knot_notes.md, 2026-12-22, session 17).
+    Call it before the scene runs (after construction or :meth:`LightScene.reset`).
+    """
+    m = scene.model
+    pad = m.geom("tissue_pad").id
+    m.geom_condim[pad] = 6
+    m.geom_friction[pad, 1:] = (PAD_TORSIONAL_FRICTION, PAD_ROLLING_FRICTION)
+    # A pair's coefficients are the larger of the two: the thread's torsional default too.
+    m.flex_friction[:, 1] = PAD_TORSIONAL_FRICTION
+    m.flex_friction[:, 2] = PAD_ROLLING_FRICTION
 
 
 def write_light_xml(path: Path = LIGHT_XML, config: LightConfig | None = None) -> str:
