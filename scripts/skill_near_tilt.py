@@ -1,7 +1,7 @@
 """A one-shot skill learned in a tilted scene, rolled out in scenes tilted nearly as much.
 
     .venv/bin/python scripts/skill_near_tilt.py --episode 0 --scenes 12 --radius 0.01 \\
-        --work out/skill_near_tilt --workers 2
+        --work out/skill_near_tilt --workers 2 [--force]
 
 ``skills/knot`` replays a demonstration recorded on level tissue. Over the first 20 scenes of
 ``surgsim eval --seed 0`` it ties 16 with the tilt zeroed (``--rot-range 0 0 0.3``), 16 with
@@ -39,8 +39,9 @@ from pathlib import Path
 import numpy as np
 
 
-def record_and_learn(episode: int, tries: int, work: Path) -> dict:
-    """Steps 1-2: the demonstration in episode ``episode``'s tissue pose and its skill."""
+def record_and_learn(episode: int, tries: int, work: Path, force: bool = False) -> dict:
+    """Steps 1-2: the demonstration in episode ``episode``'s tissue pose and its skill, written
+    under ``work`` (over earlier ones only with ``force``)."""
     from surgsim.demonstration import save_demonstration
     from surgsim.evaluation import EvalConfig, draw_episode
     from surgsim.learning import learn_skill
@@ -52,11 +53,11 @@ def record_and_learn(episode: int, tries: int, work: Path) -> dict:
     config = LightConfig(stitch_pos=spec.tissue_pos, stitch_quat=spec.tissue_quat)
     result = tie_light_knot(episode, config=config, tries=tries, progress=False)
     work.mkdir(parents=True, exist_ok=True)
-    demo = save_demonstration(result.demonstration, work / "demonstration.npz", force=True)
+    demo = save_demonstration(result.demonstration, work / "demonstration.npz", force=force)
     summary = {"episode": episode, "slope": list(spec.slope), **result.summary()}
     if result.success:
         skill = learn_skill(result.demonstration)
-        folder = skill.save(work / "skill", force=True)
+        folder = skill.save(work / "skill", force=force)
         finish_skill(folder, demo, result.stitch_pos, result.stitch_quat, KNOT_POLICY)
     return summary
 
@@ -103,7 +104,7 @@ def _roll(spec, skills: Sequence[str]) -> dict:
     row: dict = {"index": spec.index, "slope": [round(v, 4) for v in spec.slope]}
     for name in skills:
         r = run_episode(name, spec.seed, spec.index, EvalConfig(), spec=spec)
-        row[name] = {"success": bool(r.success), "knot": r.knot_name}
+        row[name] = {"success": bool(r.success), "knot": r.knot_name, "failure": r.failure}
     return row
 
 
@@ -117,6 +118,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--control", default="skills/knot", help="the skill compared with")
     parser.add_argument("--work", type=Path, default=Path("out/skill_near_tilt"))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--force", action="store_true", help="overwrite an earlier --work run")
     args = parser.parse_args(argv)
     for name, least in (("episode", 0), ("tries", 1), ("scenes", 1), ("seed", 0), ("workers", 1)):
         if getattr(args, name) < least:
@@ -125,7 +127,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--radius: expected 0 .. 0.2 rad, got {args.radius}")
     if not (Path(args.control) / "skill.json").is_file():
         parser.error(f"--control: {args.control} is not a skill folder (no skill.json)")
-    demo = record_and_learn(args.episode, args.tries, args.work)
+    earlier = [p for p in (args.work / "demonstration.npz", args.work / "skill") if p.exists()]
+    if earlier and not args.force:
+        parser.error(f"--work: {earlier[0]} exists; give --force to overwrite it")
+    demo = record_and_learn(args.episode, args.tries, args.work, args.force)
     print(json.dumps({"demonstration": demo}), flush=True)
     if not demo["success"]:
         print(f"episode {args.episode}: the expert did not tie it; no skill", file=sys.stderr)
