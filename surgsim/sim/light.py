@@ -35,6 +35,8 @@ __all__ = [
     "JAW_LENGTH",
     "JAW_OPEN",
     "JAW_SQUEEZE",
+    "PAD_ROLLING_FRICTION",
+    "PAD_TORSIONAL_FRICTION",
     "SIDES",
     "LightCheckpoint",
     "LightConfig",
