@@ -114,7 +114,9 @@ def tie_in_episode(
 
 
 def main(argv: list[str] | None = None) -> int:
+    from surgsim.errors import SurgsimError
     from surgsim.provenance import software_versions
+    from surgsim.tasks.scripted import LIFT_SWING_HELP, lift_swing_from_mm
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seed", type=int, default=0, help="the eval's seed (0)")
@@ -146,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
         "--lift-swing",
         type=float,
         default=0.0,
-        help="the right jaws' swing to the stitch's +y in the first throw's lift (mm; 0 none)",
+        help=LIFT_SWING_HELP,
     )
     parser.add_argument(
         "--resist-rolling",
@@ -166,13 +168,10 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     if args.only is not None and min(args.only) < 0:
         parser.error(f"--only: expected episode numbers >= 0, got {args.only}")
-    from surgsim.errors import SurgsimError
-    from surgsim.tasks.scripted import KnotParams
-
     try:  # refused here, with the option's name, rather than in every worker
-        KnotParams(first_wind=args.first_wind, lift_swing=args.lift_swing / 1000.0)
+        lift_swing = lift_swing_from_mm(args.lift_swing)
     except SurgsimError as exc:
-        parser.error(f"--lift-swing: {exc}")
+        parser.error(str(exc))
     rot = None if args.rot_range is None else tuple(args.rot_range)
     tie = functools.partial(
         tie_in_episode,
@@ -181,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         gravity_with_tissue=args.gravity_with_tissue,
         first_wind=args.first_wind,
         slope_on=args.slope_on,
-        lift_swing=args.lift_swing / 1000.0,
+        lift_swing=lift_swing,
         resist_rolling=args.resist_rolling,
     )
     indices = args.only if args.only is not None else range(args.first, args.first + args.episodes)

@@ -1,41 +1,34 @@
 """The thread rolls on a tilted pad (MuJoCo's rod has a twist hinge per edge), and
-:func:`surgsim.sim.light.resist_rolling_on_pad` stops it."""
+:func:`surgsim.sim.light.resist_rolling_on_pad` stops it; measured with
+``scripts/thread_on_slope.py``'s :func:`scene_drift`, as the notes quote it."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from surgsim.evaluation import EvalConfig, draw_episode
-from surgsim.evaluation.backends import light_config
-from surgsim.policy.fixtures import quat_wxyz_to_matrix
 from surgsim.sim.light import LightScene, resist_rolling_on_pad
 
 
-def _tail_drift(resist: bool) -> float:
-    """Largest in-plane drift (m) of the tail after 0.3 s at rest in the eval's episode 1
-    (seed 0: the tissue tilted 0.08 and 0.10 rad, the tail lying across the slope)."""
-    spec = draw_episode(0, 1, EvalConfig())
-    scene = LightScene(light_config(spec))
-    if resist:
-        resist_rolling_on_pad(scene)
-    frame = quat_wxyz_to_matrix(spec.tissue_quat)
-    tail = slice(0, scene.suture.held_vertices[0])
-    start = scene.thread_points()
-    scene.step(300)
-    moved = ((scene.thread_points() - start) @ frame)[tail, :2]
-    return float(np.linalg.norm(moved, axis=1).max())
+@pytest.fixture(scope="module")
+def script(load_script):
+    return load_script("thread_on_slope")
 
 
-@pytest.mark.parametrize("resist", [False, True])
-def test_the_tail_rolls_down_a_tilted_pad_unless_rolling_is_resisted(resist: bool) -> None:
-    """As shipped the tail rolls 0.15 mm down the slope in 0.3 s (0.55 mm by 1 s, where its
-    twist at the bite stops it); with rolling friction on the pad it moves 2.5 um as it settles."""
-    drift = _tail_drift(resist)
-    if resist:
-        assert drift < 10e-6
+@pytest.mark.parametrize("pad_condim", [3, 6])
+def test_the_tail_rolls_down_a_tilted_pad_unless_rolling_is_resisted(
+    script, pad_condim: int
+) -> None:
+    """In the eval's episode 1 (seed 0: tilted 7.3 deg, the tail lying across the slope) the
+    tail rolls 0.15 mm down the slope in 0.3 s as shipped (0.55 mm by 1 s, where its twist at
+    the bite stops it); with rolling friction on the pad it moves 2.5 um as it settles."""
+    rows = script.scene_drift(1, 0.3, pad_condim, gravity_with_tissue=False)
+    assert [t for t, _, _ in rows] == [0.1, 0.2, 0.3]
+    most = rows[-1][2]  # mm
+    if pad_condim == 6:
+        assert most < 0.010
     else:
-        assert drift > 0.1e-3
+        assert most > 0.1
 
 
 def test_resisting_rolling_touches_only_the_pad_and_the_thread() -> None:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -24,6 +23,8 @@ HELP = "tie the scripted knot on the robots in seeded scenes and save the demons
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from surgsim.tasks.scripted import LIFT_SWING_HELP
+
     parser.add_argument("--episodes", type=int, default=5, help="how many episodes (5)")
     parser.add_argument("--out", type=Path, required=True, help="output folder")
     parser.add_argument("--seed", type=int, default=0, help="seed of the first episode (0)")
@@ -50,8 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--lift-swing",
         type=float,
         default=0.0,
-        help="the right jaws' swing to the stitch's +y in the first throw's lift, mm (0: none; "
-        "KnotParams.lift_swing)",
+        help=LIFT_SWING_HELP,
     )
     parser.add_argument(
         "--no-pull-test", action="store_true", help="skip the security pull test (faster)"
@@ -97,13 +97,9 @@ def run(args: argparse.Namespace) -> int:
         )
     if not args.speed > 0:
         raise SurgsimError(f"--speed: {args.speed}, expected a positive scale")
-    from surgsim.tasks.scripted import MAX_LIFT_SWING
+    from surgsim.tasks.scripted import lift_swing_from_mm
 
-    limit_mm = 1000.0 * MAX_LIFT_SWING
-    if not (math.isfinite(args.lift_swing) and abs(args.lift_swing) <= limit_mm):
-        raise SurgsimError(
-            f"--lift-swing: {args.lift_swing}, expected -{limit_mm:g} .. {limit_mm:g} mm"
-        )
+    lift_swing_from_mm(args.lift_swing)  # refused here, before anything is recorded
     if args.lift_swing and args.scene != "light":
         raise SurgsimError("--lift-swing: measured in the light scene only (pass --scene light)")
     if args.tries < 1:
@@ -172,13 +168,13 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
 
     from surgsim.demonstration import save_demonstration
     from surgsim.tasks.mocap import tie_light_knot
-    from surgsim.tasks.scripted import KnotParams
+    from surgsim.tasks.scripted import KnotParams, lift_swing_from_mm
 
     params = KnotParams(
         throws=throws,
         speed=args.speed,
         first_wind=args.first_wind,
-        lift_swing=args.lift_swing / 1000.0,
+        lift_swing=lift_swing_from_mm(args.lift_swing),
     )
     out.mkdir(parents=True, exist_ok=True)
     log = sys.stderr if args.json else sys.stdout

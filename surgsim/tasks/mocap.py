@@ -22,9 +22,11 @@ from surgsim.demonstration import ArmTrack, Demonstration
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import SIDES, LightConfig, LightScene
 from surgsim.tasks.scripted import (
+    LIFT_SWING_HELP,
     KnotParams,
     Phase,
     ScriptedKnot,
+    lift_swing_from_mm,
     min_jerk,
     scripted_knot,
     target_name,
@@ -801,7 +803,7 @@ def main(argv: list[str] | None = None) -> int:
         "--lift-swing",
         type=float,
         default=0.0,
-        help="the right jaws' swing to the stitch's +y in the first throw's lift (mm; 0 none)",
+        help=LIFT_SWING_HELP,
     )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
@@ -812,9 +814,13 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     throws = tuple(t for t in args.throws.split(",") if t)
     try:
-        params = KnotParams(throws=throws, lift_swing=args.lift_swing / 1000.0)  # validates
+        lift_swing = lift_swing_from_mm(args.lift_swing)
     except SurgsimError as exc:
-        parser.error(f"--throws / --lift-swing: {exc}")
+        parser.error(str(exc))
+    try:
+        params = KnotParams(throws=throws, lift_swing=lift_swing)  # validates
+    except SurgsimError as exc:
+        parser.error(f"--throws: {exc}")
     tie = functools.partial(
         tie_light_knot,
         params=params,

@@ -55,10 +55,13 @@ from surgsim.demonstration import ArmTrack, Demonstration
 from surgsim.errors import SurgsimError
 
 __all__ = [
+    "LIFT_SWING_HELP",
+    "MAX_LIFT_SWING",
     "THROWS",
     "KnotParams",
     "Phase",
     "ScriptedKnot",
+    "lift_swing_from_mm",
     "min_jerk",
     "quat_from_axes",
     "scripted_knot",
@@ -68,6 +71,24 @@ __all__ = [
 
 #: Largest |KnotParams.lift_swing| (m): beyond it the swing is no longer a nudge to the lift.
 MAX_LIFT_SWING = 0.015
+#: Help of every ``--lift-swing MM`` option (``surgsim record``, ``surgsim.tasks.mocap``, the
+#: scripts), which :func:`lift_swing_from_mm` reads.
+LIFT_SWING_HELP = (
+    "the right jaws' swing to the stitch's +y in the first throw's lift, mm (0: none; "
+    "KnotParams.lift_swing)"
+)
+
+
+def lift_swing_from_mm(mm: float) -> float:
+    """A ``--lift-swing`` option's millimetres as :attr:`KnotParams.lift_swing`'s metres.
+
+    Raises SurgsimError naming the option, in its unit, when ``mm`` is not finite or beyond
+    :data:`MAX_LIFT_SWING`."""
+    limit = 1000.0 * MAX_LIFT_SWING
+    if not (np.isfinite(mm) and abs(mm) <= limit):
+        raise SurgsimError(f"--lift-swing: {mm}, expected -{limit:g} .. {limit:g} mm")
+    return float(mm) / 1000.0
+
 
 #: Throw kinds: number of wraps of the long end about the right jaws.
 THROWS = {"half": 1, "surgeon": 2}
