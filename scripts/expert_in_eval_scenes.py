@@ -19,8 +19,8 @@ level scene, turned (the scene's start state turns with its tissue), so it tells
 does through gravity from anything else it changes. ``--slope-on PART`` then puts the tilt's
 in-plane gravity back on one part of the suture as an applied force (the tail, the long end up
 to the left jaws' grasp, or the rest of the long end with the needle), to tell which part the
-tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot; ``--lift-swing MM``
-swings the right jaws sideways in the first throw's lift (``KnotParams.lift_swing``);
+tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot; ``--lift-swing MM [MM]``
+swings the right jaws sideways in each throw's lift (``KnotParams.lift_swing``);
 ``--resist-rolling`` gives the thread's contacts with the pad rolling friction
 (``resist_rolling_on_pad``: the thread no longer rolls down the tilted pad).
 
@@ -68,7 +68,7 @@ def tie_in_episode(
     gravity_with_tissue: bool = False,
     first_wind: int = 1,
     slope_on: str | None = None,
-    lift_swing: float = 0.0,
+    lift_swing: tuple[float, ...] = (),
     resist_rolling: bool = False,
 ) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored; with
@@ -116,7 +116,7 @@ def tie_in_episode(
 def main(argv: list[str] | None = None) -> int:
     from surgsim.errors import SurgsimError
     from surgsim.provenance import software_versions
-    from surgsim.tasks.scripted import LIFT_SWING_HELP, lift_swing_from_mm
+    from surgsim.tasks.scripted import add_lift_swing_argument, lift_swing_from_mm
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seed", type=int, default=0, help="the eval's seed (0)")
@@ -144,12 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--first-wind", type=int, choices=(1, -1), default=1, help="the first throw's winding"
     )
-    parser.add_argument(
-        "--lift-swing",
-        type=float,
-        default=0.0,
-        help=LIFT_SWING_HELP,
-    )
+    add_lift_swing_argument(parser)
     parser.add_argument(
         "--resist-rolling",
         action="store_true",
@@ -169,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.only is not None and min(args.only) < 0:
         parser.error(f"--only: expected episode numbers >= 0, got {args.only}")
     try:  # refused here, with the option's name, rather than in every worker
-        lift_swing = lift_swing_from_mm(args.lift_swing)
+        lift_swing = lift_swing_from_mm(args.lift_swing, 2)  # the square knot's two throws
     except SurgsimError as exc:
         parser.error(str(exc))
     rot = None if args.rot_range is None else tuple(args.rot_range)

@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import shlex
 import shutil
 import subprocess
@@ -37,7 +38,9 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from surgsim.errors import SurgsimError
 from surgsim.pipeline import KNOT_POLICY
+from surgsim.tasks.scripted import add_lift_swing_argument, lift_swing_from_mm
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -71,10 +74,13 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
     # expert are reused.
     suffix = f"_tries{args.tries}" if args.tries > 1 else ""
     tries = ["--tries", str(args.tries)] if args.tries > 1 else []
+    if any(args.lift_swing):
+        # Recordings with the lifts' swings too go to their own folders (``_swing-5_5``).
+        suffix += "_swing" + "_".join(f"{v:g}" for v in args.lift_swing)
+        tries += ["--lift-swing", *(f"{v:g}" for v in args.lift_swing)]
     if args.reuse:
         for path in sorted(demos.glob("seeds_*/record.json")):
-            name = path.parent.name
-            if (suffix and not name.endswith(suffix)) or (not suffix and "_tries" in name):
+            if not re.fullmatch(r"seeds_\d{4}_\d{4}" + re.escape(suffix), path.parent.name):
                 continue
             for e in json.loads(path.read_text())["per_episode"]:
                 if e["seed"] in wanted and Path(e["file"]).is_file():
@@ -207,6 +213,9 @@ def main(argv: list[str] | None = None) -> int:
         default=1,
         help="record with the looking-ahead expert, each throw tried up to this many times (1)",
     )
+    add_lift_swing_argument(
+        parser, "record with these swings of the right jaws' lifts, mm (as surgsim record)"
+    )
     parser.add_argument(
         "--reuse",
         action="store_true",
@@ -240,6 +249,10 @@ def main(argv: list[str] | None = None) -> int:
     for name, least in (("episodes", 1), ("tries", 1), ("first", 0)):
         if getattr(args, name) < least:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
+    try:  # refused here, with the option's name, before anything is recorded
+        lift_swing_from_mm(args.lift_swing, 2)  # the square knot's two throws
+    except SurgsimError as exc:
+        parser.error(str(exc))
     last = args.first + args.episodes - 1
     if args.one_shot_seed is not None and not args.first <= args.one_shot_seed <= last:
         parser.error(f"--one-shot-seed: expected a recorded seed, {args.first}..{last}")

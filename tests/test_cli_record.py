@@ -49,6 +49,7 @@ def test_record_one_throw_writes_a_demonstration_and_a_summary(
         (["--lift-swing", "20", "--scene", "light"], "--lift-swing"),
         (["--lift-swing", "nan", "--scene", "light"], "--lift-swing"),
         (["--lift-swing", "5"], "--scene light"),
+        (["--lift-swing", "1", "2", "3", "--scene", "light"], "one per throw"),
     ],
 )
 def test_record_bad_arguments_exit_2(
@@ -93,7 +94,7 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
         "throws": ["half"],
         "speed": 2.0,
         "first_wind": -1,
-        "lift_swing_mm": 3.0,
+        "lift_swing_mm": [3.0],
         "tries": 1,
         "pull_test": False,
     }

@@ -44,9 +44,9 @@ def script():
     return module
 
 
-def _recorded(work: Path, tied: dict[int, bool]) -> None:
-    """An earlier run's ``record.json`` under ``work/demos`` for seeds 0 and 1."""
-    folder = work / "demos" / "seeds_0000_0001"
+def _recorded(work: Path, tied: dict[int, bool], name: str = "seeds_0000_0001") -> None:
+    """An earlier run's ``record.json`` under ``work/demos/name`` for seeds 0 and 1."""
+    folder = work / "demos" / name
     folder.mkdir(parents=True)
     episodes = []
     for seed, skill in ((0, "knot"), (1, "knot_one_shot")):
@@ -111,3 +111,30 @@ def test_a_one_shot_seed_outside_the_recorded_seeds_is_refused(
     assert exc.value.code == 2
     assert "--one-shot-seed: expected a recorded seed, 0..1" in capsys.readouterr().err
     assert not (tmp_path / "work").exists()
+
+
+def test_recordings_of_another_expert_are_not_reused(
+    script, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Recordings made with the lifts' swings are reused only by a run with the same swings;
+    any other run records its own (here stopped at its first ``surgsim record``)."""
+    _recorded(tmp_path / "work", {0: True, 1: True}, name="seeds_0000_0001_swing-5_5")
+    calls: list[list[str]] = []
+
+    def recording(args: list[str], log: list[str], capture: bool = True) -> str:
+        calls.append(args)
+        raise RuntimeError("would record")
+
+    monkeypatch.setattr(script, "_surgsim", recording)
+    with pytest.raises(RuntimeError, match="would record"):
+        script.main(_args(tmp_path, 1))
+    assert calls[0][:3] == ["record", "--scene", "light"] and "--lift-swing" not in calls[0]
+    calls.clear()
+    with pytest.raises(RuntimeError, match="would record"):
+        script.main([*_args(tmp_path, 1), "--lift-swing", "5", "-5"])  # other swings
+    swing = calls[0].index("--lift-swing")
+    assert calls[0][swing + 1 : swing + 3] == ["5", "-5"]
+    monkeypatch.undo()
+    assert script.main([*_args(tmp_path, 1), "--lift-swing", "-5", "5"]) == 0  # reused
+    report = json.loads((tmp_path / "work" / "make_knot_skill.json").read_text())
+    assert report["one_shot_seed"] == 1

@@ -126,8 +126,9 @@ def test_a_surgeons_throw_winds_twice() -> None:
         ({"speed": 0.0}, r"KnotParams\.speed"),
         ({"tremor": 0.01}, r"KnotParams\.tremor"),
         ({"dwell": (0.5, 0.1)}, r"KnotParams\.dwell"),
-        ({"lift_swing": 0.02}, r"KnotParams\.lift_swing"),
-        ({"lift_swing": float("nan")}, r"KnotParams\.lift_swing"),
+        ({"lift_swing": (0.02,)}, r"KnotParams\.lift_swing"),
+        ({"lift_swing": (0.0, float("nan"))}, r"KnotParams\.lift_swing"),
+        ({"lift_swing": 0.005}, r"KnotParams\.lift_swing"),  # one per throw, not a number
     ],
 )
 def test_bad_params_are_rejected(changes: dict[str, object], message: str) -> None:
@@ -174,28 +175,47 @@ def test_wrap_shift_moves_only_that_throws_wind_and_what_follows() -> None:
         wrap_circle(params, 2)
 
 
-def test_lift_swing_bows_only_the_right_hands_first_lift_to_the_stitch_y() -> None:
-    """The swing (docs/knot_notes.md, the tail's buckle): the right jaws bow to the stitch
-    frame's +y by the swing during the first throw's lift and nowhere else."""
+def test_lift_swing_bows_only_the_right_hands_lifts_to_the_stitch_y() -> None:
+    """The swings (docs/knot_notes.md, the tail's buckle): per throw, the right jaws bow to
+    the first throw's stitch y by that throw's swing during its lift and nowhere else; the
+    second throw, mirrored in x, keeps y."""
     from surgsim.tasks.scripted import _quat2mat
 
     quat = (0.9659, 0.0, 0.0, 0.2588)  # turned 30 deg: the bow is in the stitch frame
     common = {"stitch_quat": quat, "seed": 5, "tremor": 0.0}
-    plain, swung = _plan(**common), _plan(**common, lift_swing=0.005)
-    lift = next(p for p in plain.phases if p.name == "throw0/lift")
+    swings = (-0.005, 0.004)
+    plain, swung = _plan(**common), _plan(**common, lift_swing=swings)
     assert list(plain.phases) == list(swung.phases)  # the same timing
     a, b = plain.plan.arms["right"], swung.plan.arms["right"]
-    during = (a.t > lift.start) & (a.t < lift.end)
-    np.testing.assert_array_equal(a.position[~during], b.position[~during])
+    lifts = [p for p in plain.phases if p.name.endswith("/lift")]
+    assert [p.name for p in lifts] == ["throw0/lift", "throw1/lift"]
+    during = [(a.t > p.start) & (a.t < p.end) for p in lifts]
+    outside = ~(during[0] | during[1])
+    np.testing.assert_array_equal(a.position[outside], b.position[outside])
     np.testing.assert_array_equal(
         plain.plan.arms["left"].position, swung.plan.arms["left"].position
     )
-    # Each swung point is the straight lift's chord plus a bow along the stitch frame's y.
     rot = _quat2mat(np.asarray(quat))
-    start, end = a.position[during][0], a.position[during][-1]
-    basis = np.stack([end - start, rot[:, 1]], axis=1)  # (3, 2): along the chord, stitch y
-    coef, *_ = np.linalg.lstsq(basis, (b.position[during] - start).T, rcond=None)
-    np.testing.assert_allclose(basis @ coef, (b.position[during] - start).T, atol=2e-4)
-    bow = coef[1]
-    assert bow.max() == pytest.approx(0.005, rel=0.05)
-    assert bow.min() > -2e-4  # to +y only
+    for sel, swing in zip(during, swings, strict=True):
+        # Each swung point is the straight lift's chord plus a bow along the stitch frame's y.
+        start, end = a.position[sel][0], a.position[sel][-1]
+        basis = np.stack([end - start, rot[:, 1]], axis=1)  # (3, 2): along the chord, stitch y
+        coef, *_ = np.linalg.lstsq(basis, (b.position[sel] - start).T, rcond=None)
+        np.testing.assert_allclose(basis @ coef, (b.position[sel] - start).T, atol=2e-4)
+        bow = coef[1] * np.sign(swing)
+        assert bow.max() == pytest.approx(abs(swing), rel=0.05)
+        assert bow.min() > -2e-4  # to its own side only
+    # One swing given: the second lift is the plain one.
+    first_only = _plan(**common, lift_swing=(0.005,)).plan.arms["right"]
+    np.testing.assert_array_equal(first_only.position[during[1]], a.position[during[1]])
+
+
+def test_lift_swing_option_refuses_bad_millimetres() -> None:
+    from surgsim.tasks.scripted import lift_swing_from_mm
+
+    assert lift_swing_from_mm([-5.0, 5.0], 2) == (-0.005, 0.005)
+    assert lift_swing_from_mm([]) == ()
+    with pytest.raises(SurgsimError, match=r"--lift-swing: 3 values, expected at most one per"):
+        lift_swing_from_mm([1.0, 2.0, 3.0], 2)
+    with pytest.raises(SurgsimError, match=r"--lift-swing: 16.0, expected -15 \.\. 15 mm"):
+        lift_swing_from_mm([0.0, 16.0])

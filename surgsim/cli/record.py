@@ -23,7 +23,7 @@ HELP = "tie the scripted knot on the robots in seeded scenes and save the demons
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from surgsim.tasks.scripted import LIFT_SWING_HELP
+    from surgsim.tasks.scripted import add_lift_swing_argument
 
     parser.add_argument("--episodes", type=int, default=5, help="how many episodes (5)")
     parser.add_argument("--out", type=Path, required=True, help="output folder")
@@ -47,12 +47,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="winding direction of the first throw, 1 or -1 (the later throws alternate, so "
         "either ties the square knot, one the mirror image of the other's hand motions)",
     )
-    parser.add_argument(
-        "--lift-swing",
-        type=float,
-        default=0.0,
-        help=LIFT_SWING_HELP,
-    )
+    add_lift_swing_argument(parser)
     parser.add_argument(
         "--no-pull-test", action="store_true", help="skip the security pull test (faster)"
     )
@@ -99,8 +94,8 @@ def run(args: argparse.Namespace) -> int:
         raise SurgsimError(f"--speed: {args.speed}, expected a positive scale")
     from surgsim.tasks.scripted import lift_swing_from_mm
 
-    lift_swing_from_mm(args.lift_swing)  # refused here, before anything is recorded
-    if args.lift_swing and args.scene != "light":
+    lift_swing_from_mm(args.lift_swing, len(throws))  # refused here, before anything is recorded
+    if any(args.lift_swing) and args.scene != "light":
         raise SurgsimError("--lift-swing: measured in the light scene only (pass --scene light)")
     if args.tries < 1:
         raise SurgsimError(f"--tries: {args.tries}, expected at least 1")

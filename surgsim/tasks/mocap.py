@@ -22,10 +22,10 @@ from surgsim.demonstration import ArmTrack, Demonstration
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import SIDES, LightConfig, LightScene
 from surgsim.tasks.scripted import (
-    LIFT_SWING_HELP,
     KnotParams,
     Phase,
     ScriptedKnot,
+    add_lift_swing_argument,
     lift_swing_from_mm,
     min_jerk,
     scripted_knot,
@@ -799,12 +799,7 @@ def main(argv: list[str] | None = None) -> int:
         default=1,
         help="look ahead: most tries per throw, each from the moment before it (1: open loop)",
     )
-    parser.add_argument(
-        "--lift-swing",
-        type=float,
-        default=0.0,
-        help=LIFT_SWING_HELP,
-    )
+    add_lift_swing_argument(parser)
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
     if args.tries > 1 and (args.closed_loop or args.rewinds or args.reseed):
@@ -814,7 +809,7 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     throws = tuple(t for t in args.throws.split(",") if t)
     try:
-        lift_swing = lift_swing_from_mm(args.lift_swing)
+        lift_swing = lift_swing_from_mm(args.lift_swing, len(throws))
     except SurgsimError as exc:
         parser.error(str(exc))
     try:

@@ -46,6 +46,8 @@ world by the stitch pose.
 
 from __future__ import annotations
 
+import argparse
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -61,6 +63,7 @@ __all__ = [
     "KnotParams",
     "Phase",
     "ScriptedKnot",
+    "add_lift_swing_argument",
     "lift_swing_from_mm",
     "min_jerk",
     "quat_from_axes",
@@ -69,25 +72,38 @@ __all__ = [
     "wrap_circle",
 ]
 
-#: Largest |KnotParams.lift_swing| (m): beyond it the swing is no longer a nudge to the lift.
+#: Largest |swing| of :attr:`KnotParams.lift_swing` (m): beyond it the swing is no longer a
+#: nudge to the lift.
 MAX_LIFT_SWING = 0.015
-#: Help of every ``--lift-swing MM`` option (``surgsim record``, ``surgsim.tasks.mocap``, the
-#: scripts), which :func:`lift_swing_from_mm` reads.
+#: Help of every ``--lift-swing MM [MM ...]`` option (``surgsim record``,
+#: ``surgsim.tasks.mocap``, the scripts), which :func:`lift_swing_from_mm` reads.
 LIFT_SWING_HELP = (
-    "the right jaws' swing to the stitch's +y in the first throw's lift, mm (0: none; "
-    "KnotParams.lift_swing)"
+    "per throw, the right jaws' swing to the stitch's +y in that throw's lift, mm (e.g. -5 5; "
+    "throws not given: none; KnotParams.lift_swing)"
 )
 
 
-def lift_swing_from_mm(mm: float) -> float:
-    """A ``--lift-swing`` option's millimetres as :attr:`KnotParams.lift_swing`'s metres.
+def add_lift_swing_argument(parser: argparse.ArgumentParser, help: str = LIFT_SWING_HELP) -> None:
+    """Add the ``--lift-swing MM [MM ...]`` option (a list of floats, empty by default) to
+    ``parser``; :func:`lift_swing_from_mm` reads it."""
+    parser.add_argument("--lift-swing", type=float, nargs="+", default=[], metavar="MM", help=help)
 
-    Raises SurgsimError naming the option, in its unit, when ``mm`` is not finite or beyond
-    :data:`MAX_LIFT_SWING`."""
+
+def lift_swing_from_mm(mm: Sequence[float], throws: int | None = None) -> tuple[float, ...]:
+    """A ``--lift-swing`` option's millimetres, one per throw, as :attr:`KnotParams.lift_swing`'s
+    metres.
+
+    Raises SurgsimError naming the option, in its unit, when a value is not finite or beyond
+    :data:`MAX_LIFT_SWING`, or when there are more values than ``throws`` (if given)."""
+    if throws is not None and len(mm) > throws:
+        raise SurgsimError(
+            f"--lift-swing: {len(mm)} values, expected at most one per throw ({throws})"
+        )
     limit = 1000.0 * MAX_LIFT_SWING
-    if not (np.isfinite(mm) and abs(mm) <= limit):
-        raise SurgsimError(f"--lift-swing: {mm}, expected -{limit:g} .. {limit:g} mm")
-    return float(mm) / 1000.0
+    for v in mm:
+        if not (np.isfinite(v) and abs(v) <= limit):
+            raise SurgsimError(f"--lift-swing: {v}, expected -{limit:g} .. {limit:g} mm")
+    return tuple(float(v) / 1000.0 for v in mm)
 
 
 #: Throw kinds: number of wraps of the long end about the right jaws.
@@ -113,13 +129,17 @@ class KnotParams:
         dwell: (min, max) extra hold at precise points (s).
         start_left: (3,) start tip position of the left gripper (world, m) or ``None`` for the
             scene's start; ``start_right`` likewise.
-        lift_swing: sideways swing of the right jaws during the first throw's lift, to the
-            stitch frame's +y (m): a half sine in time over the lift's first 60 %, 0 = none.
-            The lift pushes the tail together along its length and it buckles; which side is
-            decided at the rounding's scale unless something larger breaks the symmetry. The
-            swing does so in a plan without tremor; with the tremor, the held tail's whip
-            decides instead (docs/knot_notes.md, sessions 15 and 16). An experiment, off by
-            default.
+        lift_swing: per throw, the sideways swing of the right jaws during that throw's lift,
+            to the first throw's stitch frame +y (m; the later throws are its mirror image in
+            x, which keeps y): a half sine in time over the lift's first 60 %; throws beyond
+            the tuple's length (all by default) swing 0, and swings beyond the throws are
+            unused (a knot's first throws, ``throws[:k]``, keep the knot's swings). Each
+            lift pushes the tail together along its length and it buckles; which side is
+            decided at the rounding's scale, or by the slope on tilted tissue, unless something
+            larger breaks the symmetry. The swing does so in a plan without tremor; with the
+            tremor, the held tail's whip decides instead. -5 mm then +5 mm is what
+            ``skills/knot``'s demonstrations were recorded with (docs/knot_notes.md, sessions
+            15, 16 and 18); off by default.
         seed: seed of the variation.
     """
 
@@ -133,7 +153,7 @@ class KnotParams:
     tremor_band: tuple[float, float] = (8.0, 12.0)
     speed_jitter: float = 0.15
     dwell: tuple[float, float] = (0.25, 0.35)
-    lift_swing: float = 0.0
+    lift_swing: tuple[float, ...] = ()
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -163,10 +183,15 @@ class KnotParams:
             )
         if not 0 <= self.dwell[0] <= self.dwell[1]:
             raise SurgsimError(f"KnotParams.dwell: expected 0 <= min <= max s, got {self.dwell!r}")
-        if not np.isfinite(self.lift_swing) or abs(self.lift_swing) > MAX_LIFT_SWING:
+        swings = self.lift_swing
+        if (
+            not isinstance(swings, tuple)
+            or not all(isinstance(v, (int, float)) for v in swings)
+            or not all(np.isfinite(v) and abs(v) <= MAX_LIFT_SWING for v in swings)
+        ):
             raise SurgsimError(
-                f"KnotParams.lift_swing: expected |swing| <= {MAX_LIFT_SWING} m, "
-                f"got {self.lift_swing!r}"
+                "KnotParams.lift_swing: expected a tuple of swings, one per throw, each "
+                f"|swing| <= {MAX_LIFT_SWING} m, got {swings!r}"
             )
         if len(self.stitch_pos) != 3 or len(self.stitch_quat) != 4:
             raise SurgsimError("KnotParams.stitch_pos / stitch_quat: expected 3 and 4 numbers")
@@ -411,7 +436,7 @@ _WRAP_ADVANCE = 0.0015  # the circle advances this far towards the left jaws, ea
 _TAIL_OUT = np.array([-0.030, 0.0, 0.008])  # the tail is drawn out to the far side
 _LONG_OUT = np.array([0.030, 0.0, 0.008])  # and the long end to the near side
 _TAIL_LAY = np.array([0.045, 0.0, 0.003])  # later throws: the tail laid back on the tissue
-# The first lift's swing (KnotParams.lift_swing) spans this fraction of the lift from its
+# A lift's swing (KnotParams.lift_swing) spans this fraction of the lift from its
 # start: the swing that fixed a learned plan (docs/knot_notes.md) spanned the first 2 s of its
 # 3.3 s lift, and in seed 0's plan the tail's buckle grows from under 1 mm to 9 mm in the
 # lift's first 1.6 s.
@@ -508,7 +533,7 @@ def _throw(
     quarter turn, where the long end was seen to lie off the planned circle's centre; the moves
     before the wind are unchanged, so a plan re-made with the shift after seeing the thread at
     the wind's start continues the one being executed. ``swing`` (m) bows the right hand's lift
-    to +y (:attr:`KnotParams.lift_swing`).
+    to the first throw's +y (:attr:`KnotParams.lift_swing`).
     """
     mirror = np.diag([1.0 if k % 2 == 0 else -1.0, 1.0, 1.0])
     path, axis = _wrap_circle(k, wind, wraps)
@@ -599,7 +624,7 @@ def scripted_knot(
     _grasp_from_above(script, "right", "tail", tail, rot.T @ np.asarray(tail_point[1]))
     for k, kind in enumerate(params.throws):
         shift = None if wrap_shift is None else wrap_shift.get(k)
-        swing = params.lift_swing if k == 0 else 0.0
+        swing = params.lift_swing[k] if k < len(params.lift_swing) else 0.0
         _throw(script, k, params.first_wind, THROWS[kind], shift, swing)
     tracks, phases = _sample(script, start, rot, origin)
     return ScriptedKnot(Demonstration(tracks, params.rate_hz), phases, params)
