@@ -73,11 +73,11 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
     # Recordings of the looking-ahead expert go to their own folders; only those of the same
     # expert are reused.
     suffix = f"_tries{args.tries}" if args.tries > 1 else ""
-    tries = ["--tries", str(args.tries)] if args.tries > 1 else []
+    expert = ["--tries", str(args.tries)] if args.tries > 1 else []  # its ``surgsim record`` flags
     if any(args.lift_swing):
         # Recordings with the lifts' swings too go to their own folders (``_swing-5_5``).
         suffix += "_swing" + "_".join(f"{v:g}" for v in args.lift_swing)
-        tries += ["--lift-swing", *(f"{v:g}" for v in args.lift_swing)]
+        expert += ["--lift-swing", *(f"{v:g}" for v in args.lift_swing)]
     if args.reuse:
         for path in sorted(demos.glob("seeds_*/record.json")):
             if not re.fullmatch(r"seeds_\d{4}_\d{4}" + re.escape(suffix), path.parent.name):
@@ -89,7 +89,7 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
             seeds = sorted(e["seed"] for e in have.values() if str(Path(e["file"]).parent) == path)
             log.append(
                 f"surgsim record --scene light --episodes {seeds[-1] - seeds[0] + 1} --seed "
-                f"{seeds[0]} --out {path} {' '.join([*tries, ''])}--no-progress --force"
+                f"{seeds[0]} --out {path} {' '.join([*expert, ''])}--no-progress --force"
                 "  # (an earlier run; reused)"
             )
     missing = [seed for seed in wanted if seed not in have]
@@ -103,7 +103,7 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
         out = demos / f"seeds_{run[0]:04d}_{run[-1]:04d}{suffix}"
         _surgsim(
             ["record", "--scene", "light", "--episodes", str(len(run)), "--seed", str(run[0]),
-             "--out", str(out), *tries, "--no-progress", "--force"],
+             "--out", str(out), *expert, "--no-progress", "--force"],
             log, capture=False,
         )  # fmt: skip
         for e in json.loads((out / "record.json").read_text())["per_episode"]:

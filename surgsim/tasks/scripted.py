@@ -83,10 +83,14 @@ LIFT_SWING_HELP = (
 )
 
 
-def add_lift_swing_argument(parser: argparse.ArgumentParser, help: str = LIFT_SWING_HELP) -> None:
+def add_lift_swing_argument(
+    parser: argparse.ArgumentParser, help_text: str = LIFT_SWING_HELP
+) -> None:
     """Add the ``--lift-swing MM [MM ...]`` option (a list of floats, empty by default) to
     ``parser``; :func:`lift_swing_from_mm` reads it."""
-    parser.add_argument("--lift-swing", type=float, nargs="+", default=[], metavar="MM", help=help)
+    parser.add_argument(
+        "--lift-swing", type=float, nargs="+", default=[], metavar="MM", help=help_text
+    )
 
 
 def lift_swing_from_mm(mm: Sequence[float], throws: int | None = None) -> tuple[float, ...]:
