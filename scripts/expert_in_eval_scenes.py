@@ -22,13 +22,16 @@ to the left jaws' grasp, or the rest of the long end with the needle), to tell w
 tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot; ``--lift-swing MM [MM]``
 swings the right jaws sideways in each throw's lift (``KnotParams.lift_swing``);
 ``--resist-rolling`` gives the thread's contacts with the pad rolling friction
-(``resist_rolling_on_pad``: the thread no longer rolls down the tilted pad).
+(``resist_rolling_on_pad``: the thread no longer rolls down the tilted pad); ``--tremor MM``
+replaces the expert's tremor (``--tremor 0``: none, as in a learned plan).
 
 One JSON line per episode, then the totals. On 2026-12-18 (MuJoCo 4.1.0, the needle's start
 turned with the tissue), the first 20 of ``--seed 0`` tied 9 as drawn and 17 with ``--rot-range
 0 0 0.3``; of the 9 that tied level but not as drawn (0, 1, 9, 10, 11, 15, 16, 17, 19), 7 tied
 with ``--gravity-with-tissue``. On 2026-12-20 (MuJoCo 4.2.0) the first 20 tied 8 as drawn
-(docs/knot_notes.md has the day's experiments with ``--first-wind`` and ``--slope-on``).
+(docs/knot_notes.md has the day's experiments with ``--first-wind`` and ``--slope-on``). On
+2026-12-23, without tremor and with swings of -10 then +5 mm (``--tremor 0 --lift-swing -10
+5``), episodes 0, 2 and 8 read half knots; with -5 then +10 mm, episodes 1 and 16 unknots.
 """
 
 from __future__ import annotations
@@ -70,13 +73,15 @@ def tie_in_episode(
     slope_on: str | None = None,
     lift_swing: tuple[float, ...] = (),
     resist_rolling: bool = False,
+    tremor: float | None = None,
 ) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored; with
     ``gravity_with_tissue``, gravity is turned with the tissue (the level scene, turned).
     ``slope_on`` (one of :data:`PARTS`, with ``gravity_with_tissue``) puts the in-plane part of
     the real gravity back on that part of the suture only, as an applied force.
     ``resist_rolling`` gives the thread's contacts with the pad rolling friction
-    (:func:`surgsim.sim.light.resist_rolling_on_pad`)."""
+    (:func:`surgsim.sim.light.resist_rolling_on_pad`). ``tremor`` (m RMS) replaces the
+    expert's (:attr:`KnotParams.tremor`) where given."""
     import dataclasses
 
     import numpy as np
@@ -104,6 +109,8 @@ def tie_in_episode(
             weight = (1.0 - m.body_gravcomp[b]) * m.body_mass[b]  # what gravity acts on
             d.xfrc_applied[b, :3] = weight * (real - turned)
     params = KnotParams(first_wind=first_wind, lift_swing=lift_swing)
+    if tremor is not None:
+        params = dataclasses.replace(params, tremor=tremor)
     result = tie_light_knot(index, params, scene=scene, progress=False)
     return {
         "index": index,
@@ -150,6 +157,13 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="give the thread's contacts with the pad rolling friction (an experiment)",
     )
+    parser.add_argument(
+        "--tremor",
+        type=float,
+        default=None,
+        metavar="MM",
+        help="the expert's tremor, mm RMS (default: KnotParams'; 0: none, as a learned plan)",
+    )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
     if args.slope_on is not None and not args.gravity_with_tissue:
@@ -167,6 +181,9 @@ def main(argv: list[str] | None = None) -> int:
         lift_swing = lift_swing_from_mm(args.lift_swing, 2)  # the square knot's two throws
     except SurgsimError as exc:
         parser.error(str(exc))
+    tremor = None if args.tremor is None else args.tremor / 1000.0
+    if tremor is not None and not 0.0 <= tremor < 0.002:  # KnotParams' own bounds
+        parser.error(f"--tremor: expected 0 <= MM < 2, got {args.tremor}")
     rot = None if args.rot_range is None else tuple(args.rot_range)
     tie = functools.partial(
         tie_in_episode,
@@ -177,6 +194,7 @@ def main(argv: list[str] | None = None) -> int:
         slope_on=args.slope_on,
         lift_swing=lift_swing,
         resist_rolling=args.resist_rolling,
+        tremor=tremor,
     )
     indices = args.only if args.only is not None else range(args.first, args.first + args.episodes)
     results = []
@@ -195,6 +213,7 @@ def main(argv: list[str] | None = None) -> int:
         "first_wind": args.first_wind,
         "lift_swing_mm": args.lift_swing,
         "resist_rolling": args.resist_rolling,
+        "tremor_mm": args.tremor,
         "versions": software_versions(),
     }
     print(json.dumps(total))

@@ -32,3 +32,13 @@ def test_slope_on_needs_gravity_with_tissue(script, capsys: pytest.CaptureFixtur
         script.main(["--only", "0", "--slope-on", "tail"])
     assert exc.value.code == 2
     assert "--gravity-with-tissue" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("mm", ["-0.1", "2"])
+def test_tremor_outside_the_experts_bounds_is_refused(
+    script, mm: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exc:
+        script.main(["--only", "0", "--tremor", mm])
+    assert exc.value.code == 2
+    assert "--tremor" in capsys.readouterr().err
