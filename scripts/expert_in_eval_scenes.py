@@ -123,7 +123,7 @@ def tie_in_episode(
 def main(argv: list[str] | None = None) -> int:
     from surgsim.errors import SurgsimError
     from surgsim.provenance import software_versions
-    from surgsim.tasks.scripted import add_lift_swing_argument, lift_swing_from_mm
+    from surgsim.tasks.scripted import KnotParams, add_lift_swing_argument, lift_swing_from_mm
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seed", type=int, default=0, help="the eval's seed (0)")
@@ -182,8 +182,11 @@ def main(argv: list[str] | None = None) -> int:
     except SurgsimError as exc:
         parser.error(str(exc))
     tremor = None if args.tremor is None else args.tremor / 1000.0
-    if tremor is not None and not 0.0 <= tremor < 0.002:  # KnotParams' own bounds
-        parser.error(f"--tremor: expected 0 <= MM < 2, got {args.tremor}")
+    if tremor is not None:
+        try:  # KnotParams' own bounds, refused here with the option's name
+            KnotParams(tremor=tremor)
+        except SurgsimError as exc:
+            parser.error(f"--tremor {args.tremor} mm: {exc}")
     rot = None if args.rot_range is None else tuple(args.rot_range)
     tie = functools.partial(
         tie_in_episode,
