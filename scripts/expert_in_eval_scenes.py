@@ -23,7 +23,8 @@ tilt acts through. ``--first-wind -1`` ties the mirror-handed square knot; ``--l
 swings the right jaws sideways in each throw's lift (``KnotParams.lift_swing``);
 ``--resist-rolling`` gives the thread's contacts with the pad rolling friction
 (``resist_rolling_on_pad``: the thread no longer rolls down the tilted pad); ``--tremor MM``
-replaces the expert's tremor (``--tremor 0``: none, as in a learned plan).
+replaces the expert's tremor (``--tremor 0``: none, as in a learned plan); ``--needle-lay MM``
+lowers the needle to that height before the left jaws let it go (``KnotParams.needle_lay``).
 
 One JSON line per episode, then the totals. On 2026-12-18 (MuJoCo 4.1.0, the needle's start
 turned with the tissue), the first 20 of ``--seed 0`` tied 9 as drawn and 17 with ``--rot-range
@@ -74,6 +75,7 @@ def tie_in_episode(
     lift_swing: tuple[float, ...] = (),
     resist_rolling: bool = False,
     tremor: float | None = None,
+    needle_lay: float | None = None,
 ) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored; with
     ``gravity_with_tissue``, gravity is turned with the tissue (the level scene, turned).
@@ -108,7 +110,7 @@ def tie_in_episode(
         for b in _part_bodies(scene, slope_on):
             weight = (1.0 - m.body_gravcomp[b]) * m.body_mass[b]  # what gravity acts on
             d.xfrc_applied[b, :3] = weight * (real - turned)
-    params = KnotParams(first_wind=first_wind, lift_swing=lift_swing)
+    params = KnotParams(first_wind=first_wind, lift_swing=lift_swing, needle_lay=needle_lay)
     if tremor is not None:
         params = dataclasses.replace(params, tremor=tremor)
     result = tie_light_knot(index, params, scene=scene, progress=False)
@@ -123,7 +125,13 @@ def tie_in_episode(
 def main(argv: list[str] | None = None) -> int:
     from surgsim.errors import SurgsimError
     from surgsim.provenance import software_versions
-    from surgsim.tasks.scripted import KnotParams, add_lift_swing_argument, lift_swing_from_mm
+    from surgsim.tasks.scripted import (
+        KnotParams,
+        add_lift_swing_argument,
+        add_needle_lay_argument,
+        lift_swing_from_mm,
+        needle_lay_from_mm,
+    )
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seed", type=int, default=0, help="the eval's seed (0)")
@@ -152,6 +160,7 @@ def main(argv: list[str] | None = None) -> int:
         "--first-wind", type=int, choices=(1, -1), default=1, help="the first throw's winding"
     )
     add_lift_swing_argument(parser)
+    add_needle_lay_argument(parser)
     parser.add_argument(
         "--resist-rolling",
         action="store_true",
@@ -179,6 +188,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--only: expected episode numbers >= 0, got {args.only}")
     try:  # refused here, with the option's name, rather than in every worker
         lift_swing = lift_swing_from_mm(args.lift_swing, 2)  # the square knot's two throws
+        needle_lay = needle_lay_from_mm(args.needle_lay)
     except SurgsimError as exc:
         parser.error(str(exc))
     tremor = None if args.tremor is None else args.tremor / 1000.0
@@ -198,6 +208,7 @@ def main(argv: list[str] | None = None) -> int:
         lift_swing=lift_swing,
         resist_rolling=args.resist_rolling,
         tremor=tremor,
+        needle_lay=needle_lay,
     )
     indices = args.only if args.only is not None else range(args.first, args.first + args.episodes)
     results = []
@@ -217,6 +228,7 @@ def main(argv: list[str] | None = None) -> int:
         "lift_swing_mm": args.lift_swing,
         "resist_rolling": args.resist_rolling,
         "tremor_mm": args.tremor,
+        "needle_lay_mm": args.needle_lay,
         "versions": software_versions(),
     }
     print(json.dumps(total))

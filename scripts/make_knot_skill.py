@@ -40,7 +40,12 @@ from pathlib import Path
 
 from surgsim.errors import SurgsimError
 from surgsim.pipeline import KNOT_POLICY
-from surgsim.tasks.scripted import add_lift_swing_argument, lift_swing_from_mm
+from surgsim.tasks.scripted import (
+    add_lift_swing_argument,
+    add_needle_lay_argument,
+    lift_swing_from_mm,
+    needle_lay_from_mm,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -78,6 +83,10 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
         # Recordings with the lifts' swings too go to their own folders (``_swing-5_5``).
         suffix += "_swing" + "_".join(f"{v:g}" for v in args.lift_swing)
         expert += ["--lift-swing", *(f"{v:g}" for v in args.lift_swing)]
+    if args.needle_lay is not None:
+        # And with the needle laid down before it is let go (``_lay12``).
+        suffix += f"_lay{args.needle_lay:g}"
+        expert += ["--needle-lay", f"{args.needle_lay:g}"]
     if args.reuse:
         for path in sorted(demos.glob("seeds_*/record.json")):
             if not re.fullmatch(r"seeds_\d{4}_\d{4}" + re.escape(suffix), path.parent.name):
@@ -216,6 +225,9 @@ def main(argv: list[str] | None = None) -> int:
     add_lift_swing_argument(
         parser, "record with these swings of the right jaws' lifts, mm (as surgsim record)"
     )
+    add_needle_lay_argument(
+        parser, "record with the needle lowered to this height (mm) before it is let go"
+    )
     parser.add_argument(
         "--reuse",
         action="store_true",
@@ -251,6 +263,7 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
     try:  # refused here, with the option's name, before anything is recorded
         lift_swing_from_mm(args.lift_swing, 2)  # the square knot's two throws
+        needle_lay_from_mm(args.needle_lay)
     except SurgsimError as exc:
         parser.error(str(exc))
     last = args.first + args.episodes - 1

@@ -50,6 +50,9 @@ def test_record_one_throw_writes_a_demonstration_and_a_summary(
         (["--lift-swing", "nan", "--scene", "light"], "--lift-swing"),
         (["--lift-swing", "5"], "--scene light"),
         (["--lift-swing", "1", "2", "3", "--scene", "light"], "one per throw"),
+        (["--needle-lay", "0", "--scene", "light"], "--needle-lay: 0.0, expected"),
+        (["--needle-lay", "40", "--scene", "light"], "--needle-lay: 40.0, expected"),
+        (["--needle-lay", "12"], "--scene light"),
     ],
 )
 def test_record_bad_arguments_exit_2(
@@ -80,7 +83,7 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
     out = tmp_path / "light"
     args = ["record", "--scene", "light", "--episodes", "1", "--out", str(out)]
     extra = ["--throws", "half", "--speed", "2", "--no-pull-test", "--no-progress", "--json",
-             "--first-wind", "-1", "--lift-swing", "3"]  # fmt: skip
+             "--first-wind", "-1", "--lift-swing", "3", "--needle-lay", "12"]  # fmt: skip
     assert main([*args, *extra]) == 0
     summary = json.loads(capsys.readouterr().out)
     episode = summary["per_episode"][0]
@@ -95,6 +98,7 @@ def test_record_in_the_light_scene_writes_the_plan_and_a_scored_summary(
         "speed": 2.0,
         "first_wind": -1,
         "lift_swing_mm": [3.0],
+        "needle_lay_mm": 12.0,
         "tries": 1,
         "pull_test": False,
     }

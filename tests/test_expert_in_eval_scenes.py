@@ -42,3 +42,13 @@ def test_tremor_outside_the_experts_bounds_is_refused(
         script.main(["--only", "0", "--tremor", mm])
     assert exc.value.code == 2
     assert "--tremor" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("mm", ["0", "35", "nan"])
+def test_needle_lay_outside_the_start_height_is_refused(
+    script, mm: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exc:
+        script.main(["--only", "0", "--needle-lay", mm])
+    assert exc.value.code == 2
+    assert "--needle-lay" in capsys.readouterr().err

@@ -180,3 +180,43 @@ def test_the_long_end_is_found_where_it_crosses_the_wind_circles_plane() -> None
     gap = np.min(np.linalg.norm(pts[:-1] + s[:, None] * seg - point, axis=1))
     assert gap < 1e-9  # and on the long end
     assert seen[2] < 0  # the pad is below the planned circle's centre
+
+
+@pytest.mark.slow
+def test_a_needle_laid_down_does_not_drag_the_long_end_down_a_slope() -> None:
+    """On tissue that falls towards the stitch's -y (tilted 0.1 rad about its x axis), the
+    needle dropped from the start height drags the long end down the slope before the left
+    jaws take it, so they close on a vertex nearer the bite; lowered to 12 mm before it is let
+    go (``KnotParams.needle_lay``) it leaves the long end where it lay (docs/knot_notes.md,
+    session 20: 3.5 mm against 0.7 mm)."""
+    import dataclasses
+
+    from surgsim.tasks.mocap import STRAND_OFFSET, TAIL_OFFSET, grasp_vertices, held_thread_vertex
+
+    tilt = 0.1
+    quat = (float(np.cos(tilt / 2)), float(np.sin(tilt / 2)), 0.0, 0.0)
+    config = dataclasses.replace(LightConfig(), stitch_quat=quat)
+    moved, held = {}, {}
+    for lay in (None, 0.012):
+        scene = LightScene(config)
+        vertex, _ = grasp_vertices(scene, STRAND_OFFSET, TAIL_OFFSET)
+        before = scene.thread_points()[vertex]
+        knot = light_knot_plan(scene, KnotParams(tremor=0.0, needle_lay=lay))
+        close = next(p for p in knot.phases if p.name == "strand/close")
+        execute_plan(scene, knot.plan, until=close.start, progress=False)
+        moved[lay] = float(np.linalg.norm(scene.thread_points()[vertex] - before))
+        execute_plan(scene, knot.plan, since=close.start, until=close.end + 0.3, progress=False)
+        held[lay] = (vertex, held_thread_vertex(scene, "left"))
+    assert moved[None] > 2e-3 and moved[0.012] < 1e-3, moved
+    assert held[None][1] != held[None][0] and held[0.012][1] == held[0.012][0], held
+
+
+def test_the_mocap_command_refuses_a_needle_lay_outside_the_start_height(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from surgsim.tasks.mocap import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--needle-lay", "40"])
+    assert exc.value.code == 2
+    assert "--needle-lay: 40.0, expected a height 0 < h < 35 mm" in capsys.readouterr().err

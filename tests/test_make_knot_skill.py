@@ -138,3 +138,32 @@ def test_recordings_of_another_expert_are_not_reused(
     assert script.main([*_args(tmp_path, 1), "--lift-swing", "-5", "5"]) == 0  # reused
     report = json.loads((tmp_path / "work" / "make_knot_skill.json").read_text())
     assert report["one_shot_seed"] == 1
+
+
+def test_recordings_with_the_needle_laid_are_reused_only_with_it(
+    script, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--needle-lay MM`` records to its own folders (``_lay12``) and passes the option on;
+    a run without it does not reuse them, and a bad height is refused before any recording."""
+    _recorded(tmp_path / "work", {0: True, 1: True}, name="seeds_0000_0001_swing-5_5_lay12")
+    calls: list[list[str]] = []
+
+    def recording(args: list[str], log: list[str], capture: bool = True) -> str:
+        calls.append(args)
+        raise RuntimeError("would record")
+
+    monkeypatch.setattr(script, "_surgsim", recording)
+    with pytest.raises(RuntimeError, match="would record"):
+        script.main([*_args(tmp_path, 1), "--lift-swing", "-5", "5"])  # no lay: not reused
+    assert "--needle-lay" not in calls[0]
+    calls.clear()
+    with pytest.raises(RuntimeError, match="would record"):
+        script.main([*_args(tmp_path, 1), "--lift-swing", "-5", "5", "--needle-lay", "10"])
+    lay = calls[0].index("--needle-lay")
+    assert calls[0][lay + 1] == "10" and calls[0][calls[0].index("--out") + 1].endswith("_lay10")
+    with pytest.raises(SystemExit) as exc:
+        script.main([*_args(tmp_path, 1), "--needle-lay", "0"])
+    assert exc.value.code == 2
+    monkeypatch.undo()
+    args = [*_args(tmp_path, 1), "--lift-swing", "-5", "5", "--needle-lay", "12"]
+    assert script.main(args) == 0  # reused

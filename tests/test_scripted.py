@@ -219,3 +219,54 @@ def test_lift_swing_option_refuses_bad_millimetres() -> None:
         lift_swing_from_mm([1.0, 2.0, 3.0], 2)
     with pytest.raises(SurgsimError, match=r"--lift-swing: 16.0, expected -15 \.\. 15 mm"):
         lift_swing_from_mm([0.0, 16.0])
+
+
+def test_needle_lay_lowers_the_needle_before_the_jaws_open_on_it() -> None:
+    """``needle_lay``: the left tip goes down to that height (stitch frame) with its jaws still
+    closed, then opens them there; the right hand's plan is the default's, delayed by the
+    lowering."""
+    from surgsim.tasks.scripted import _quat2mat
+
+    quat = (0.9659, 0.0, 0.0, 0.2588)
+    # No draws that the extra move would shift: tremor, jitter and dwells fixed.
+    common = {"stitch_quat": quat, "tremor": 0.0, "speed_jitter": 0.0, "dwell": (0.3, 0.3)}
+    plain, laid = _plan(**common), _plan(**common, needle_lay=0.012)
+    names = [p.name for p in laid.phases]
+    assert names[1:3] == ["needle/lower", "needle/release"]
+    assert [p.name for p in plain.phases][1] == "needle/release"
+    phase = {p.name: p for p in laid.phases}
+    left = laid.plan.arms["left"]
+    rot, origin = _quat2mat(np.asarray(quat)), np.asarray(KnotParams().stitch_pos)
+    local = (left.position - origin) @ rot
+    during = (left.t >= phase["needle/release"].start) & (left.t < phase["needle/release"].end)
+    np.testing.assert_allclose(local[during, 2], 0.012, atol=1e-9)  # opened at the height
+    lowering = (left.t >= phase["needle/lower"].start) & (left.t < phase["needle/lower"].end)
+    assert np.all(left.gripper[lowering] == 1.0)  # still holding the needle on the way down
+    assert left.gripper[during][-1] < 0.01
+    start = (LEFT[0] - origin) @ rot
+    where = np.repeat(start[None, :2], during.sum(), axis=0)  # straight down from the start
+    np.testing.assert_allclose(local[during][:, :2], where, atol=1e-9)
+    # After the lowering the plan is the default's (the tail's grasp, the throws), later.
+    delay = phase["needle/lower"].end - phase["needle/lower"].start
+    a, b = plain.plan.arms["right"], laid.plan.arms["right"]
+    later = {p.name: p.start for p in laid.phases}
+    for p in plain.phases[2:]:
+        assert later[p.name] == pytest.approx(p.start + delay, abs=1e-9)
+    half = len(a.t) // 2
+    np.testing.assert_allclose(b.position[-half:], a.position[-half:], atol=1e-12)
+
+
+@pytest.mark.parametrize("bad", [0.0, -0.01, 0.035, 0.05, True, float("nan"), "0.01"])
+def test_needle_lay_is_refused_outside_the_start_height(bad: object) -> None:
+    with pytest.raises(SurgsimError, match=r"KnotParams\.needle_lay"):
+        KnotParams(needle_lay=bad)  # type: ignore[arg-type]
+
+
+def test_needle_lay_option_in_millimetres() -> None:
+    from surgsim.tasks.scripted import needle_lay_from_mm
+
+    assert needle_lay_from_mm(None) is None
+    assert needle_lay_from_mm(12.0) == pytest.approx(0.012)
+    for bad in (0.0, 35.0, float("nan")):
+        with pytest.raises(SurgsimError, match=r"--needle-lay: .*expected a height 0 < h < 35 mm"):
+            needle_lay_from_mm(bad)

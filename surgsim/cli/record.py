@@ -23,7 +23,7 @@ HELP = "tie the scripted knot on the robots in seeded scenes and save the demons
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from surgsim.tasks.scripted import add_lift_swing_argument
+    from surgsim.tasks.scripted import add_lift_swing_argument, add_needle_lay_argument
 
     parser.add_argument("--episodes", type=int, default=5, help="how many episodes (5)")
     parser.add_argument("--out", type=Path, required=True, help="output folder")
@@ -48,6 +48,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "either ties the square knot, one the mirror image of the other's hand motions)",
     )
     add_lift_swing_argument(parser)
+    add_needle_lay_argument(parser)
     parser.add_argument(
         "--no-pull-test", action="store_true", help="skip the security pull test (faster)"
     )
@@ -97,6 +98,11 @@ def run(args: argparse.Namespace) -> int:
     lift_swing_from_mm(args.lift_swing, len(throws))  # refused here, before anything is recorded
     if any(args.lift_swing) and args.scene != "light":
         raise SurgsimError("--lift-swing: measured in the light scene only (pass --scene light)")
+    from surgsim.tasks.scripted import needle_lay_from_mm
+
+    needle_lay_from_mm(args.needle_lay)  # refused here, before anything is recorded
+    if args.needle_lay is not None and args.scene != "light":
+        raise SurgsimError("--needle-lay: measured in the light scene only (pass --scene light)")
     if args.tries < 1:
         raise SurgsimError(f"--tries: {args.tries}, expected at least 1")
     if args.tries > 1 and args.scene != "light":
@@ -163,13 +169,14 @@ def _run_light(args: argparse.Namespace, out: Path, seeds: list[int], throws: tu
 
     from surgsim.demonstration import save_demonstration
     from surgsim.tasks.mocap import tie_light_knot
-    from surgsim.tasks.scripted import KnotParams, lift_swing_from_mm
+    from surgsim.tasks.scripted import KnotParams, lift_swing_from_mm, needle_lay_from_mm
 
     params = KnotParams(
         throws=throws,
         speed=args.speed,
         first_wind=args.first_wind,
         lift_swing=lift_swing_from_mm(args.lift_swing),
+        needle_lay=needle_lay_from_mm(args.needle_lay),
     )
     out.mkdir(parents=True, exist_ok=True)
     log = sys.stderr if args.json else sys.stdout
@@ -212,6 +219,7 @@ def _finish(
         "speed": args.speed,
         "first_wind": args.first_wind,
         "lift_swing_mm": args.lift_swing,
+        "needle_lay_mm": args.needle_lay,
         "tries": args.tries,
         "pull_test": not args.no_pull_test,
     }

@@ -26,8 +26,10 @@ from surgsim.tasks.scripted import (
     Phase,
     ScriptedKnot,
     add_lift_swing_argument,
+    add_needle_lay_argument,
     lift_swing_from_mm,
     min_jerk,
+    needle_lay_from_mm,
     scripted_knot,
     target_name,
 )
@@ -800,6 +802,7 @@ def main(argv: list[str] | None = None) -> int:
         help="look ahead: most tries per throw, each from the moment before it (1: open loop)",
     )
     add_lift_swing_argument(parser)
+    add_needle_lay_argument(parser)
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
     if args.tries > 1 and (args.closed_loop or args.rewinds or args.reseed):
@@ -810,10 +813,11 @@ def main(argv: list[str] | None = None) -> int:
     throws = tuple(t for t in args.throws.split(",") if t)
     try:
         lift_swing = lift_swing_from_mm(args.lift_swing, len(throws))
+        needle_lay = needle_lay_from_mm(args.needle_lay)
     except SurgsimError as exc:
         parser.error(str(exc))
     try:
-        params = KnotParams(throws=throws, lift_swing=lift_swing)  # validates
+        params = KnotParams(throws=throws, lift_swing=lift_swing, needle_lay=needle_lay)
     except SurgsimError as exc:
         parser.error(f"--throws: {exc}")
     tie = functools.partial(

@@ -15,7 +15,8 @@ engage when the jaws close on the thread (:mod:`surgsim.sim.grasp`). :mod:`surgs
 does this for the light scene.
 
 The choreography, from the start state with the needle in the left gripper: the left gripper
-puts the needle down and takes the long end 5 cm from the tissue; the right gripper takes the
+lets the needle go (dropped from where it is held, or first lowered to ``needle_lay`` above the
+tissue) and takes the long end 5 cm from the tissue; the right gripper takes the
 tail's end and keeps it to the end. In each throw the left hand holds the long end taut and low
 across the bite (over the tail's exit), with its jaws pointing along the long end; the right
 hand, its jaws pointing the same way so that neither shaft crosses the long end, winds the tail
@@ -110,6 +111,36 @@ def lift_swing_from_mm(mm: Sequence[float], throws: int | None = None) -> tuple[
     return tuple(float(v) / 1000.0 for v in mm)
 
 
+#: Highest ``KnotParams.needle_lay`` (m): the left tip starts about 35 mm above the tissue.
+MAX_NEEDLE_LAY = 0.035
+
+
+NEEDLE_LAY_HELP = (
+    "lower the needle to this height (mm) above the tissue before letting it go, instead of "
+    "dropping it from the start (KnotParams.needle_lay; light scene)"
+)
+
+
+def add_needle_lay_argument(
+    parser: argparse.ArgumentParser, help_text: str = NEEDLE_LAY_HELP
+) -> None:
+    """Add the ``--needle-lay MM`` option (a float, ``None`` by default) to ``parser``;
+    :func:`needle_lay_from_mm` reads it."""
+    parser.add_argument("--needle-lay", type=float, default=None, metavar="MM", help=help_text)
+
+
+def needle_lay_from_mm(mm: float | None) -> float | None:
+    """A ``--needle-lay MM`` option as :attr:`KnotParams.needle_lay`'s metres (``None`` stays
+    ``None``). Raises SurgsimError naming the option, in its unit, outside (0, 35) mm."""
+    if mm is None:
+        return None
+    if not (np.isfinite(mm) and 0 < mm < 1000.0 * MAX_NEEDLE_LAY):
+        raise SurgsimError(
+            f"--needle-lay: {mm}, expected a height 0 < h < {1000.0 * MAX_NEEDLE_LAY:g} mm"
+        )
+    return float(mm) / 1000.0
+
+
 #: Throw kinds: number of wraps of the long end about the right jaws.
 THROWS = {"half": 1, "surgeon": 2}
 SIDES = ("left", "right")
@@ -144,6 +175,13 @@ class KnotParams:
             tremor, the held tail's whip decides instead. -5 mm then +5 mm is what
             ``skills/knot``'s demonstrations were recorded with (docs/knot_notes.md, sessions
             15, 16 and 18); off by default.
+        needle_lay: height (m, stitch frame z) to which the left hand lowers its tip before it
+            opens its jaws on the needle, or ``None`` to open them 6 mm above the start (the
+            needle then falls about 35 mm and drags the long end with it). Where the tissue
+            falls towards the stitch's -y the fall drags the long end several millimetres down
+            the slope before the left jaws take it; laid at 12 mm it stays within 1 mm, but a
+            skill learned from demonstrations so made tied no more (docs/knot_notes.md,
+            session 20). Off by default.
         seed: seed of the variation.
     """
 
@@ -158,6 +196,7 @@ class KnotParams:
     speed_jitter: float = 0.15
     dwell: tuple[float, float] = (0.25, 0.35)
     lift_swing: tuple[float, ...] = ()
+    needle_lay: float | None = None
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -196,6 +235,16 @@ class KnotParams:
             raise SurgsimError(
                 "KnotParams.lift_swing: expected a tuple of swings, one per throw, each "
                 f"|swing| <= {MAX_LIFT_SWING} m, got {swings!r}"
+            )
+        lay = self.needle_lay
+        if lay is not None and (
+            isinstance(lay, bool)
+            or not isinstance(lay, (int, float))
+            or not 0 < lay < MAX_NEEDLE_LAY
+        ):
+            raise SurgsimError(
+                "KnotParams.needle_lay: expected None or a height 0 < h < "
+                f"{MAX_NEEDLE_LAY} m above the tissue, got {lay!r}"
             )
         if len(self.stitch_pos) != 3 or len(self.stitch_quat) != 4:
             raise SurgsimError("KnotParams.stitch_pos / stitch_quat: expected 3 and 4 numbers")
@@ -619,8 +668,13 @@ def scripted_knot(
     script = _Script(dict(start), rng, params)
     script.dwell("start")
     # Put the needle down and take the long end about 4 cm from the tissue.
-    lift = start["left"].pos + np.array([0.0, 0.0, 0.006])
-    script.move("needle/release", 0.6, left=(lift, None, None, 0.0))
+    if params.needle_lay is None:
+        lift = start["left"].pos + np.array([0.0, 0.0, 0.006])
+        script.move("needle/release", 0.6, left=(lift, None, None, 0.0))
+    else:
+        low = np.array([*start["left"].pos[:2], params.needle_lay])
+        script.move("needle/lower", 1.0, left=(low, None, None, 1.0))
+        script.move("needle/release", 0.6, left=(low, None, None, 0.0))
     strand = local(strand_point[0])
     _grasp_from_above(script, "left", "strand", strand, rot.T @ np.asarray(strand_point[1]))
     # The right hand takes the tail's end and keeps it to the end.
