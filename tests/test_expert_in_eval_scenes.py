@@ -34,21 +34,15 @@ def test_slope_on_needs_gravity_with_tissue(script, capsys: pytest.CaptureFixtur
     assert "--gravity-with-tissue" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("mm", ["-0.1", "2"])
-def test_tremor_outside_the_experts_bounds_is_refused(
-    script, mm: str, capsys: pytest.CaptureFixture[str]
+@pytest.mark.parametrize(
+    ("option", "mm"),
+    [("--tremor", "-0.1"), ("--tremor", "2"), ("--needle-lay", "0"), ("--needle-lay", "35"),
+     ("--needle-lay", "nan")],
+)  # fmt: skip
+def test_millimetres_outside_the_experts_bounds_are_refused(
+    script, option: str, mm: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
     with pytest.raises(SystemExit) as exc:
-        script.main(["--only", "0", "--tremor", mm])
+        script.main(["--only", "0", option, mm])
     assert exc.value.code == 2
-    assert "--tremor" in capsys.readouterr().err
-
-
-@pytest.mark.parametrize("mm", ["0", "35", "nan"])
-def test_needle_lay_outside_the_start_height_is_refused(
-    script, mm: str, capsys: pytest.CaptureFixture[str]
-) -> None:
-    with pytest.raises(SystemExit) as exc:
-        script.main(["--only", "0", "--needle-lay", mm])
-    assert exc.value.code == 2
-    assert "--needle-lay" in capsys.readouterr().err
+    assert option in capsys.readouterr().err

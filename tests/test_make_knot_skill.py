@@ -113,12 +113,9 @@ def test_a_one_shot_seed_outside_the_recorded_seeds_is_refused(
     assert not (tmp_path / "work").exists()
 
 
-def test_recordings_of_another_expert_are_not_reused(
-    script, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """Recordings made with the lifts' swings are reused only by a run with the same swings;
-    any other run records its own (here stopped at its first ``surgsim record``)."""
-    _recorded(tmp_path / "work", {0: True, 1: True}, name="seeds_0000_0001_swing-5_5")
+def _stop_at_recording(script, monkeypatch: pytest.MonkeyPatch) -> list[list[str]]:
+    """Make the script's ``surgsim`` calls raise ``RuntimeError("would record")``; returns the
+    list their arguments are appended to."""
     calls: list[list[str]] = []
 
     def recording(args: list[str], log: list[str], capture: bool = True) -> str:
@@ -126,6 +123,16 @@ def test_recordings_of_another_expert_are_not_reused(
         raise RuntimeError("would record")
 
     monkeypatch.setattr(script, "_surgsim", recording)
+    return calls
+
+
+def test_recordings_of_another_expert_are_not_reused(
+    script, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Recordings made with the lifts' swings are reused only by a run with the same swings;
+    any other run records its own (here stopped at its first ``surgsim record``)."""
+    _recorded(tmp_path / "work", {0: True, 1: True}, name="seeds_0000_0001_swing-5_5")
+    calls = _stop_at_recording(script, monkeypatch)
     with pytest.raises(RuntimeError, match="would record"):
         script.main(_args(tmp_path, 1))
     assert calls[0][:3] == ["record", "--scene", "light"] and "--lift-swing" not in calls[0]
@@ -146,13 +153,7 @@ def test_recordings_with_the_needle_laid_are_reused_only_with_it(
     """``--needle-lay MM`` records to its own folders (``_lay12``) and passes the option on;
     a run without it does not reuse them, and a bad height is refused before any recording."""
     _recorded(tmp_path / "work", {0: True, 1: True}, name="seeds_0000_0001_swing-5_5_lay12")
-    calls: list[list[str]] = []
-
-    def recording(args: list[str], log: list[str], capture: bool = True) -> str:
-        calls.append(args)
-        raise RuntimeError("would record")
-
-    monkeypatch.setattr(script, "_surgsim", recording)
+    calls = _stop_at_recording(script, monkeypatch)
     with pytest.raises(RuntimeError, match="would record"):
         script.main([*_args(tmp_path, 1), "--lift-swing", "-5", "5"])  # no lay: not reused
     assert "--needle-lay" not in calls[0]
