@@ -131,14 +131,18 @@ def add_needle_lay_argument(
 
 def needle_lay_from_mm(mm: float | None) -> float | None:
     """A ``--needle-lay MM`` option as :attr:`KnotParams.needle_lay`'s metres (``None`` stays
-    ``None``). Raises SurgsimError naming the option, in its unit, outside (0, 35) mm."""
+    ``None``). Raises SurgsimError naming the option, in its unit, where KnotParams' own check
+    refuses the height (outside (0, 35) mm)."""
     if mm is None:
         return None
-    if not (np.isfinite(mm) and 0 < mm < 1000.0 * MAX_NEEDLE_LAY):
+    metres = float(mm) / 1000.0
+    try:
+        KnotParams(needle_lay=metres)
+    except SurgsimError:
         raise SurgsimError(
             f"--needle-lay: {mm}, expected a height 0 < h < {1000.0 * MAX_NEEDLE_LAY:g} mm"
-        )
-    return float(mm) / 1000.0
+        ) from None
+    return metres
 
 
 #: Throw kinds: number of wraps of the long end about the right jaws.
