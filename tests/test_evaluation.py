@@ -419,3 +419,36 @@ def test_report_breaks_the_rate_down_by_tilt_and_keeps_the_scenes() -> None:
         inside = [i for i, s in enumerate(scenes) if lo <= s.tilt_deg < hi]
         assert b["episodes"] == len(inside) and b["successes"] == sum(i % 2 == 0 for i in inside)
     assert aggregate(results, 0, 1, 1.0, {}).as_dict()["success_by_tilt"] == []
+
+
+def test_report_breaks_the_rate_down_by_the_way_the_tissue_falls() -> None:
+    """Each scene lands in the class of its fall line's x and y parts (beyond -0.04, within,
+    beyond +0.04), with its success and knot counted there."""
+    from scipy.spatial.transform import Rotation
+
+    from surgsim.evaluation.report import FALL_BAND, fall_side
+
+    base = draw_episode(0, 0, EvalConfig())
+    tilts = [(0.1, 0.0), (0.1, 0.0), (0.0, 0.02), (0.08, -0.06)]  # rad about stitch x, y
+    scenes = []
+    for i, (ax, ay) in enumerate(tilts):
+        quat = Rotation.from_rotvec([ax, ay, 0.0]).as_quat()[[3, 0, 1, 2]]
+        scenes.append(dataclasses.replace(base, index=i, tissue_quat=tuple(quat)))
+    results = [
+        _result(0, "square", True), _result(1, "granny", True),
+        _result(2, "square", True), _result(3, "unknot", True),
+    ]  # fmt: skip
+    classes = {(fall_side(s.slope[0]), fall_side(s.slope[1])) for s in scenes}
+    # A turn about the stitch x by +0.1 rad makes the world's down lean to the stitch's -y.
+    assert (fall_side(scenes[0].slope[0]), fall_side(scenes[0].slope[1])) == ("0", "-")
+    rows = aggregate(results, 0, 1, 1.0, {}, scenes).as_dict()["success_by_fall"]
+    assert {(r["fall_x"], r["fall_y"]) for r in rows} == classes and len(rows) == 3
+    by = {(r["fall_x"], r["fall_y"]): r for r in rows}
+    assert by[("0", "-")] == {
+        "fall_x": "0", "fall_y": "-", "successes": 1, "episodes": 2,
+        "knots": {"square": 1, "granny": 1},
+    }  # fmt: skip
+    assert by[("0", "0")]["successes"] == 1 and by[("0", "0")]["episodes"] == 1
+    assert sum(r["episodes"] for r in rows) == 4
+    assert fall_side(-FALL_BAND - 1e-9) == "-" and fall_side(FALL_BAND) == "0"
+    assert aggregate(results, 0, 1, 1.0, {}).as_dict()["success_by_fall"] == []

@@ -164,6 +164,8 @@ def _fmt(stats: dict, unit: str) -> str:
 
 
 def _text(s: dict) -> str:
+    from surgsim.evaluation.report import FALL_BAND
+
     rate = s["success_rate"]
     lo, hi = s["success_rate_ci95"]
     lines = [
@@ -182,6 +184,11 @@ def _text(s: dict) -> str:
             f"{lo:g}-{hi:g} deg {b['successes']}/{b['episodes']}"
             for b in s["success_by_tilt"]
             for lo, hi in [b["tilt_deg"]]
+        ),
+        f"by fall (x, y; -, 0, + beyond +-{FALL_BAND:g}): "
+        + ", ".join(
+            f"{b['fall_x']}{b['fall_y']} {b['successes']}/{b['episodes']}"
+            for b in s["success_by_fall"]
         ),
         f"{s['episodes_per_second']:.3g} episodes/s with {s['workers']} worker(s), "
         f"{s['wall_seconds']:.0f} s",

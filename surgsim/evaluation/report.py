@@ -12,7 +12,7 @@ import numpy as np
 from surgsim.evaluation.episodes import EpisodeSpec
 from surgsim.evaluation.result import FAILURE_CAUSES, EpisodeResult
 
-__all__ = ["EvalReport", "aggregate", "wilson_interval"]
+__all__ = ["FALL_BAND", "EvalReport", "aggregate", "fall_side", "wilson_interval"]
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -47,7 +47,8 @@ class EvalReport:
         wall_seconds: wall-clock time of the whole evaluation.
         settings: the configuration as plain values (skill, backend, target, ...).
         scenes: each episode's scene, in episode order (empty when not known): the per-episode
-            results then carry it, and the summary breaks the success rate down by tilt.
+            results then carry it, and the summary breaks the success rate down by tilt and
+            by the way the tissue falls.
     """
 
     episodes: tuple[EpisodeResult, ...]
@@ -105,6 +106,7 @@ class EvalReport:
             "peak_port_offset_mm": _mm(_stats([e.peak_port_offset for e in eps])),
             "failures": {c: failures[c] for c in FAILURE_CAUSES if failures[c]},
             "success_by_tilt": _by_tilt(eps, scenes),
+            "success_by_fall": _by_fall(eps, scenes),
             "wall_seconds": self.wall_seconds,
             "episodes_per_second": self.n / self.wall_seconds if self.wall_seconds > 0 else None,
             "results": results,
@@ -131,6 +133,45 @@ def _by_tilt(
     return [
         {"tilt_deg": [b * TILT_BIN_DEG, (b + 1) * TILT_BIN_DEG], "successes": k, "episodes": n}
         for b, (k, n) in sorted(counts.items())
+    ]
+
+
+#: The fall line's part (the sine of the tilt towards the stitch frame's x or y) beyond which
+#: the success rate's breakdown by fall counts a scene as falling that way: a third of the
+#: issue's tilts (up to 0.1 rad about each axis) fall by more than this along each axis.
+FALL_BAND = 0.04
+
+#: The three classes of each fall part, in the breakdown's order.
+FALL_SIDES = ("-", "0", "+")
+
+
+def fall_side(part: float) -> str:
+    """``"-"``, ``"0"`` or ``"+"``: a fall line's part (see :attr:`EpisodeSpec.slope`)
+    beyond -:data:`FALL_BAND`, within it, or beyond +:data:`FALL_BAND`."""
+    return "-" if part < -FALL_BAND else "+" if part > FALL_BAND else "0"
+
+
+def _by_fall(
+    eps: Sequence[EpisodeResult], scenes: dict[int, EpisodeSpec]
+) -> list[dict[str, object]]:
+    """Successes, episodes and the knots read per class of the tissue's fall line (which way
+    is downhill in the stitch frame's x and y, :func:`fall_side`), classes without episodes
+    left out; empty when the scenes are not known. The light scene's tie fails where it
+    falls towards -x and -y (docs/knot_notes.md), which a breakdown by tilt alone hides."""
+    counts: dict[tuple[str, str], list] = {}
+    for e in eps:
+        if e.index in scenes:
+            sx, sy = scenes[e.index].slope
+            row = counts.setdefault((fall_side(sx), fall_side(sy)), [0, 0, Counter()])
+            row[0] += int(e.success)
+            row[1] += 1
+            row[2][e.knot_name or "none"] += 1
+    order = {side: k for k, side in enumerate(FALL_SIDES)}
+    return [
+        {"fall_x": x, "fall_y": y, "successes": k, "episodes": n, "knots": dict(c.most_common())}
+        for (x, y), (k, n, c) in sorted(
+            counts.items(), key=lambda item: (order[item[0][0]], order[item[0][1]])
+        )
     ]
 
 
