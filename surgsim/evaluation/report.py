@@ -137,8 +137,9 @@ def _by_tilt(
 
 
 #: The fall line's part (the sine of the tilt towards the stitch frame's x or y) beyond which
-#: the success rate's breakdown by fall counts a scene as falling that way: a third of the
-#: issue's tilts (up to 0.1 rad about each axis) fall by more than this along each axis.
+#: the success rate's breakdown by fall counts a scene as falling that way: with the issue's
+#: tilts (up to 0.1 rad about each axis) about three scenes in ten fall by more than this to
+#: each side of each axis (29 to -y and 30 to +y of `surgsim eval --seed 0`'s first 100).
 FALL_BAND = 0.04
 
 #: The three classes of each fall part, in the breakdown's order.
@@ -156,8 +157,8 @@ def _by_fall(
 ) -> list[dict[str, object]]:
     """Successes, episodes and the knots read per class of the tissue's fall line (which way
     is downhill in the stitch frame's x and y, :func:`fall_side`), classes without episodes
-    left out; empty when the scenes are not known. The light scene's tie fails where it
-    falls towards -x and -y (docs/knot_notes.md), which a breakdown by tilt alone hides."""
+    left out; empty when the scenes are not known. The light scene's tie fails where the
+    tissue falls towards -x and -y (docs/knot_notes.md), which a breakdown by tilt hides."""
     counts: dict[tuple[str, str], list] = {}
     for e in eps:
         if e.index in scenes:
