@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise SurgsimError(f"--out: {out} exists and is not a folder")
     throws = tuple(t.strip() for t in args.throws.split(","))
-    from surgsim.tasks.scripted import THROWS
+    from surgsim.tasks.scripted import THROWS, lift_swing_from_mm, needle_lay_from_mm
 
     if not all(t in THROWS for t in throws):
         raise SurgsimError(
@@ -93,13 +93,9 @@ def run(args: argparse.Namespace) -> int:
         )
     if not args.speed > 0:
         raise SurgsimError(f"--speed: {args.speed}, expected a positive scale")
-    from surgsim.tasks.scripted import lift_swing_from_mm
-
     lift_swing_from_mm(args.lift_swing, len(throws))  # refused here, before anything is recorded
     if any(args.lift_swing) and args.scene != "light":
         raise SurgsimError("--lift-swing: measured in the light scene only (pass --scene light)")
-    from surgsim.tasks.scripted import needle_lay_from_mm
-
     needle_lay_from_mm(args.needle_lay)  # refused here, before anything is recorded
     if args.needle_lay is not None and args.scene != "light":
         raise SurgsimError("--needle-lay: measured in the light scene only (pass --scene light)")

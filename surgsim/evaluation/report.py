@@ -159,21 +159,21 @@ def _by_fall(
     is downhill in the stitch frame's x and y, :func:`fall_side`), classes without episodes
     left out; empty when the scenes are not known. The light scene's tie fails where the
     tissue falls towards -x and -y (docs/knot_notes.md), which a breakdown by tilt hides."""
-    counts: dict[tuple[str, str], list] = {}
+    groups: dict[tuple[str, str], list[EpisodeResult]] = {}
     for e in eps:
         if e.index in scenes:
             sx, sy = scenes[e.index].slope
-            row = counts.setdefault((fall_side(sx), fall_side(sy)), [0, 0, Counter()])
-            row[0] += int(e.success)
-            row[1] += 1
-            row[2][e.knot_name or "none"] += 1
-    order = {side: k for k, side in enumerate(FALL_SIDES)}
+            groups.setdefault((fall_side(sx), fall_side(sy)), []).append(e)
     return [
-        {"fall_x": x, "fall_y": y, "successes": k, "episodes": n, "knots": dict(c.most_common())}
-        for (x, y), (k, n, c) in sorted(
-            counts.items(), key=lambda item: (order[item[0][0]], order[item[0][1]])
+        {
+            "fall_x": x, "fall_y": y,
+            "successes": sum(e.success for e in group), "episodes": len(group),
+            "knots": dict(Counter(e.knot_name or "none" for e in group).most_common()),
+        }
+        for (x, y), group in sorted(
+            groups.items(), key=lambda item: tuple(FALL_SIDES.index(s) for s in item[0])
         )
-    ]
+    ]  # fmt: skip
 
 
 def _rate(eps: Sequence[EpisodeResult]) -> float | None:
