@@ -24,7 +24,11 @@ swings the right jaws sideways in each throw's lift (``KnotParams.lift_swing``);
 ``--resist-rolling`` gives the thread's contacts with the pad rolling friction
 (``resist_rolling_on_pad``: the thread no longer rolls down the tilted pad); ``--tremor MM``
 replaces the expert's tremor (``--tremor 0``: none, as in a learned plan); ``--needle-lay MM``
-lowers the needle to that height before the left jaws let it go (``KnotParams.needle_lay``).
+lowers the needle to that height before the left jaws let it go (``KnotParams.needle_lay``);
+``--closed-loop MM`` aims each wind at the long end seen as it begins, moving the circle at
+most MM (``tie_light_knot``'s ``closed_loop`` and ``max_wrap_shift``); ``--hand-by-fall`` ties
+with the other hand (``--first-wind`` and the swings mirrored) where the tissue falls towards
+the stitch's -y by more than 0.04.
 
 One JSON line per episode, then the totals. On 2026-12-18 (MuJoCo 4.1.0, the needle's start
 turned with the tissue), the first 20 of ``--seed 0`` tied 9 as drawn and 17 with ``--rot-range
@@ -65,6 +69,21 @@ def _part_bodies(scene, part: str) -> list[int]:
     return [*vertices[held + 1 :], m.body(suture.needle_body).id]
 
 
+def hand_for_fall(
+    fall_y: float, first_wind: int, lift_swing: tuple[float, ...]
+) -> tuple[int, tuple[float, ...]]:
+    """The winding and swings to tie with where the tissue's fall line has the part ``fall_y``
+    along the stitch's y (:attr:`surgsim.evaluation.EpisodeSpec.slope`): mirrored (the other
+    hand) beyond -:data:`surgsim.evaluation.report.FALL_BAND`, as given elsewhere. On such
+    slopes the usual hand's first throw catches in none of the 14 scenes of ``--seed 0`` tried,
+    the mirrored hand's in all (docs/knot_notes.md, sessions 21 and 23)."""
+    from surgsim.evaluation.report import fall_side
+
+    if fall_side(fall_y) == "-":
+        return -first_wind, tuple(-v for v in lift_swing)
+    return first_wind, lift_swing
+
+
 def tie_in_episode(
     index: int,
     seed: int,
@@ -76,6 +95,8 @@ def tie_in_episode(
     resist_rolling: bool = False,
     tremor: float | None = None,
     needle_lay: float | None = None,
+    max_wrap_shift: float | None = None,
+    hand_by_fall: bool = False,
 ) -> dict:
     """Episode ``index`` of the eval seeded ``seed``, tied by the expert and scored; with
     ``gravity_with_tissue``, gravity is turned with the tissue (the level scene, turned).
@@ -83,7 +104,11 @@ def tie_in_episode(
     the real gravity back on that part of the suture only, as an applied force.
     ``resist_rolling`` gives the thread's contacts with the pad rolling friction
     (:func:`surgsim.sim.light.resist_rolling_on_pad`). ``tremor`` (m RMS) replaces the
-    expert's (:attr:`KnotParams.tremor`) where given."""
+    expert's (:attr:`KnotParams.tremor`) where given. ``max_wrap_shift`` (m), where given,
+    closes the loop (``tie_light_knot(closed_loop=True, max_wrap_shift=...)``). With
+    ``hand_by_fall``, where the tissue falls towards the stitch's -y beyond the eval's
+    :data:`~surgsim.evaluation.report.FALL_BAND` the knot is tied with the other hand: the
+    winding and every lift's swing mirrored."""
     import dataclasses
 
     import numpy as np
@@ -110,12 +135,16 @@ def tie_in_episode(
         for b in _part_bodies(scene, slope_on):
             weight = (1.0 - m.body_gravcomp[b]) * m.body_mass[b]  # what gravity acts on
             d.xfrc_applied[b, :3] = weight * (real - turned)
+    if hand_by_fall:
+        first_wind, lift_swing = hand_for_fall(spec.slope[1], first_wind, lift_swing)
     params = KnotParams(first_wind=first_wind, lift_swing=lift_swing, needle_lay=needle_lay)
     if tremor is not None:
         params = dataclasses.replace(params, tremor=tremor)
-    result = tie_light_knot(index, params, scene=scene, progress=False)
+    loop = {} if max_wrap_shift is None else {"closed_loop": True, "max_wrap_shift": max_wrap_shift}
+    result = tie_light_knot(index, params, scene=scene, progress=False, **loop)
     return {
         "index": index,
+        "first_wind": first_wind,
         "obstacle": spec.obstacle is not None,
         "slope": [round(v, 4) for v in spec.slope],
         **result.summary(),
@@ -173,6 +202,21 @@ def main(argv: list[str] | None = None) -> int:
         metavar="MM",
         help="the expert's tremor, mm RMS (default: KnotParams'; 0: none, as a learned plan)",
     )
+    parser.add_argument(
+        "--closed-loop",
+        type=float,
+        default=None,
+        metavar="MM",
+        help="aim each wind at the long end seen as it begins, moving the circle at most MM "
+        "(tie_light_knot's closed_loop and max_wrap_shift; the expert's default cap is "
+        "4 mm); off by default",
+    )
+    parser.add_argument(
+        "--hand-by-fall",
+        action="store_true",
+        help="where the tissue falls towards the stitch's -y beyond 0.04, tie with the other "
+        "hand (the winding and the swings mirrored)",
+    )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
     if args.slope_on is not None and not args.gravity_with_tissue:
@@ -191,6 +235,8 @@ def main(argv: list[str] | None = None) -> int:
         needle_lay = needle_lay_from_mm(args.needle_lay)
     except SurgsimError as exc:
         parser.error(str(exc))
+    if args.closed_loop is not None and not args.closed_loop > 0:
+        parser.error(f"--closed-loop: expected a cap > 0 mm, got {args.closed_loop}")
     tremor = None if args.tremor is None else args.tremor / 1000.0
     if tremor is not None:
         try:  # KnotParams' own bounds, refused here with the option's name
@@ -209,6 +255,8 @@ def main(argv: list[str] | None = None) -> int:
         resist_rolling=args.resist_rolling,
         tremor=tremor,
         needle_lay=needle_lay,
+        max_wrap_shift=None if args.closed_loop is None else args.closed_loop / 1000.0,
+        hand_by_fall=args.hand_by_fall,
     )
     indices = args.only if args.only is not None else range(args.first, args.first + args.episodes)
     results = []
@@ -229,6 +277,8 @@ def main(argv: list[str] | None = None) -> int:
         "resist_rolling": args.resist_rolling,
         "tremor_mm": args.tremor,
         "needle_lay_mm": args.needle_lay,
+        "closed_loop_cap_mm": args.closed_loop,
+        "hand_by_fall": args.hand_by_fall,
         "versions": software_versions(),
     }
     print(json.dumps(total))

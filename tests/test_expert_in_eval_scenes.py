@@ -37,7 +37,8 @@ def test_slope_on_needs_gravity_with_tissue(script, capsys: pytest.CaptureFixtur
 @pytest.mark.parametrize(
     ("option", "mm"),
     [("--tremor", "-0.1"), ("--tremor", "2"), ("--needle-lay", "0"), ("--needle-lay", "35"),
-     ("--needle-lay", "nan")],
+     ("--needle-lay", "nan"), ("--closed-loop", "0"), ("--closed-loop", "-3"),
+     ("--closed-loop", "nan")],
 )  # fmt: skip
 def test_millimetres_outside_the_experts_bounds_are_refused(
     script, option: str, mm: str, capsys: pytest.CaptureFixture[str]
@@ -46,3 +47,11 @@ def test_millimetres_outside_the_experts_bounds_are_refused(
         script.main(["--only", "0", option, mm])
     assert exc.value.code == 2
     assert option in capsys.readouterr().err
+
+
+def test_the_hand_is_mirrored_only_where_the_tissue_falls_towards_minus_y(script) -> None:
+    swings = (-0.005, 0.005)
+    assert script.hand_for_fall(-0.05, 1, swings) == (-1, (0.005, -0.005))
+    assert script.hand_for_fall(-0.03, 1, swings) == (1, swings)  # within the band
+    assert script.hand_for_fall(0.09, 1, swings) == (1, swings)
+    assert script.hand_for_fall(-0.09, -1, ()) == (1, ())

@@ -98,6 +98,11 @@ def test_executor_and_plan_reject_bad_input() -> None:
         execute_plan(scene, only_left)
     with pytest.raises(SurgsimError, match="strand_offset"):
         light_knot_plan(scene, strand_offset=1.0)
+    from surgsim.tasks.mocap import tie_scripted
+
+    for bad in (0.0, -0.004, float("nan")):
+        with pytest.raises(SurgsimError, match="tie_scripted: max_wrap_shift"):
+            tie_scripted(scene, closed_loop=True, max_wrap_shift=bad)
 
 
 def test_plan_starts_where_the_grippers_are_and_first_grasp_takes_the_long_end() -> None:

@@ -453,16 +453,17 @@ def tie_scripted(
     reseed: bool = False,
     progress: bool | None = None,
     on_step: Callable[[int], None] | None = None,
+    max_wrap_shift: float = MAX_WRAP_SHIFT,
 ) -> tuple[ScriptedKnot, ExecutionResult]:
     """Run the scripted knot in ``scene`` from its start state (call right after ``reset``).
 
     Open loop (the default) this is :func:`light_knot_plan` run by :func:`execute_plan`.
 
     Closed loop, the expert looks at the thread as each throw's wind begins and moves the wind
-    circle onto the long end (:func:`long_end_offset`, at most :data:`MAX_WRAP_SHIFT`; never
-    lower, towards the pad, which the held tail cannot enter), as a surgeon aims the wrap at
-    the strand they see. The plan is re-made with the shifts seen so far
-    (:func:`surgsim.tasks.scripted.scripted_knot`'s ``wrap_shift``); its moves before the
+    circle onto the long end (:func:`long_end_offset`, at most ``max_wrap_shift``, by default
+    :data:`MAX_WRAP_SHIFT`; never lower, towards the pad, which the held tail cannot enter), as
+    a surgeon aims the wrap at the strand they see. The plan is re-made with the shifts seen so
+    far (:func:`surgsim.tasks.scripted.scripted_knot`'s ``wrap_shift``); its moves before the
     shifted wind are the ones already run.
 
     With ``rewinds`` > 0 the expert also looks at each half throw :data:`CHECK_INTO_PULL`
@@ -488,16 +489,20 @@ def tie_scripted(
             (a seed derived from the plan's, the throw and the attempt).
         progress: show a tqdm bar per piece of the plan run.
         on_step: called with the plan's step index after each physics step.
+        max_wrap_shift: with ``closed_loop``, the largest shift of a wind circle (m); a long
+            end seen farther off is taken as a misreading and the circle left as planned.
 
     Returns:
         The plan the grippers were commanded from start to end (with any unwinds and re-winds
         in it, in time order: a demonstration) and what happened running it.
 
     Raises:
-        SurgsimError: for ``rewinds`` < 0.
+        SurgsimError: for ``rewinds`` < 0 or ``max_wrap_shift`` <= 0.
     """
     if rewinds < 0:
         raise SurgsimError(f"tie_scripted: rewinds {rewinds}, expected >= 0")
+    if not (np.isfinite(max_wrap_shift) and max_wrap_shift > 0):
+        raise SurgsimError(f"tie_scripted: max_wrap_shift {max_wrap_shift!r}, expected > 0 m")
     base = params = _scene_params(scene, params)  # ``params`` changes its seed to reseed
     inputs = _plan_inputs(scene, STRAND_OFFSET, TAIL_OFFSET)
     knot = scripted_knot(params, **inputs)
@@ -522,7 +527,7 @@ def tie_scripted(
             if not upto(wind_t + offset):
                 return ScriptedKnot(run, tuple(phases), base), _joined(parts)
             seen = long_end_offset(scene, params, k)
-            if seen is not None and np.linalg.norm(seen) <= MAX_WRAP_SHIFT:
+            if seen is not None and np.linalg.norm(seen) <= max_wrap_shift:
                 seen[2] = max(seen[2], 0.0)
                 shifts[k] = seen
                 knot = scripted_knot(params, **inputs, wrap_shift=dict(shifts))
@@ -696,6 +701,7 @@ def tie_light_knot(
     progress: bool | None = None,
     config: LightConfig | None = None,
     scene: LightScene | None = None,
+    max_wrap_shift: float = MAX_WRAP_SHIFT,
 ) -> LightKnotResult:
     """Tie the scripted knot in the light scene of episode ``seed`` and score it.
 
@@ -704,13 +710,14 @@ def tie_light_knot(
     for :data:`SETTLE_S` (1 s), the knot is read (:func:`surgsim.scoring.score_knot`) and,
     with ``pull_test``, its ends are pulled apart at 1 N
     (:func:`surgsim.scoring.score_suture`). ``closed_loop`` aims each wind at the long end
-    seen as it begins, and ``rewinds`` > 0 lets the expert unwind and wind again a throw that
-    has not caught (:func:`tie_scripted`). ``tries`` > 1 lets the expert look ahead in the
-    simulator and try each throw again until it reads as it should
-    (:func:`surgsim.tasks.lookahead.tie_with_lookahead`). ``config`` gives the scene instead
-    (e.g. an eval episode's, :func:`surgsim.evaluation.backends.light_config`); ``seed`` still
-    seeds the plan. ``scene``: tie in this scene, in its start state, instead of building one
-    (e.g. with forces applied to its bodies); not with ``config``.
+    seen as it begins (moving it at most ``max_wrap_shift``, m), and ``rewinds`` > 0 lets the
+    expert unwind and wind again a throw that has not caught (:func:`tie_scripted`).
+    ``tries`` > 1 lets the expert look ahead in the simulator and try each throw again until
+    it reads as it should (:func:`surgsim.tasks.lookahead.tie_with_lookahead`). ``config``
+    gives the scene instead (e.g. an eval episode's,
+    :func:`surgsim.evaluation.backends.light_config`); ``seed`` still seeds the plan.
+    ``scene``: tie in this scene, in its start state, instead of building one (e.g. with forces
+    applied to its bodies); not with ``config``.
     """
     if not isinstance(tries, int) or tries < 1:
         raise SurgsimError(f"tie_light_knot: tries {tries!r}, expected an integer >= 1")
@@ -740,6 +747,7 @@ def tie_light_knot(
             rewinds=rewinds,
             reseed=reseed,
             progress=progress,
+            max_wrap_shift=max_wrap_shift,
         )
     if result.unstable:
         knot_type, name, held, slip = "unstable", "unstable", False if pull_test else None, None
