@@ -8,7 +8,7 @@ import pytest
 
 from surgsim.errors import SurgsimError
 from surgsim.sim.light import LIGHT_XML, LightConfig, LightScene, write_light_xml
-from surgsim.tasks.mocap import crossings, execute_plan, light_knot_plan, rest
+from surgsim.tasks.mocap import crossings, execute_plan, light_knot_plan, rest, tie_scripted
 from surgsim.tasks.scripted import KnotParams
 
 
@@ -98,8 +98,6 @@ def test_executor_and_plan_reject_bad_input() -> None:
         execute_plan(scene, only_left)
     with pytest.raises(SurgsimError, match="strand_offset"):
         light_knot_plan(scene, strand_offset=1.0)
-    from surgsim.tasks.mocap import tie_scripted
-
     for bad in (0.0, -0.004, float("nan")):
         with pytest.raises(SurgsimError, match="tie_scripted: max_wrap_shift"):
             tie_scripted(scene, closed_loop=True, max_wrap_shift=bad)
