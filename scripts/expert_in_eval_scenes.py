@@ -153,6 +153,7 @@ def tie_in_episode(
 
 def main(argv: list[str] | None = None) -> int:
     from surgsim.errors import SurgsimError
+    from surgsim.evaluation.report import FALL_BAND
     from surgsim.provenance import software_versions
     from surgsim.tasks.scripted import (
         KnotParams,
@@ -214,8 +215,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--hand-by-fall",
         action="store_true",
-        help="where the tissue falls towards the stitch's -y beyond 0.04, tie with the other "
-        "hand (the winding and the swings mirrored)",
+        help=f"where the tissue falls towards the stitch's -y beyond {FALL_BAND:g}, tie with "
+        "the other hand (the winding and the swings mirrored)",
     )
     parser.add_argument("--workers", type=int, default=1, help="episodes run in parallel")
     args = parser.parse_args(argv)
