@@ -79,6 +79,10 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
     # expert are reused.
     suffix = f"_tries{args.tries}" if args.tries > 1 else ""
     expert = ["--tries", str(args.tries)] if args.tries > 1 else []  # its ``surgsim record`` flags
+    if args.first_wind != 1:
+        # Recordings of the mirrored hand go to their own folders (``_wind-1``).
+        suffix += f"_wind{args.first_wind}"
+        expert += ["--first-wind", str(args.first_wind)]
     if any(args.lift_swing):
         # Recordings with the lifts' swings too go to their own folders (``_swing-5_5``).
         suffix += "_swing" + "_".join(f"{v:g}" for v in args.lift_swing)
@@ -221,6 +225,14 @@ def main(argv: list[str] | None = None) -> int:
         type=int,
         default=1,
         help="record with the looking-ahead expert, each throw tried up to this many times (1)",
+    )
+    parser.add_argument(
+        "--first-wind",
+        type=int,
+        default=1,
+        choices=(1, -1),
+        help="record with the first throw wound this way (-1: the mirrored hand; as surgsim "
+        "record)",
     )
     add_lift_swing_argument(
         parser, "record with these swings of the right jaws' lifts, mm (as surgsim record)"

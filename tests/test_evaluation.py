@@ -452,3 +452,22 @@ def test_report_breaks_the_rate_down_by_the_way_the_tissue_falls() -> None:
     assert sum(r["episodes"] for r in rows) == 4
     assert fall_side(-FALL_BAND - 1e-9) == "-" and fall_side(FALL_BAND) == "0"
     assert aggregate(results, 0, 1, 1.0, {}).as_dict()["success_by_fall"] == []
+
+
+def test_report_counts_successes_by_hand_and_the_winds_aimed() -> None:
+    """A skill of each hand: the report splits its successes by the hand rolled out; a skill
+    of one hand reports no split. Winds aimed are summed over the episodes."""
+    results = [
+        dataclasses.replace(_result(0, "square", True), hand="usual", winds_aimed=2),
+        dataclasses.replace(_result(1, "unknot", True), hand="mirrored", winds_aimed=1),
+        dataclasses.replace(_result(2, "square", True), hand="mirrored"),
+    ]
+    out = aggregate(results, 0, 1, 1.0, {}).as_dict()
+    assert out["success_by_hand"] == {
+        "usual": {"successes": 1, "episodes": 1},
+        "mirrored": {"successes": 1, "episodes": 2},
+    }
+    assert out["winds_aimed"] == 3
+    assert out["results"][1]["hand"] == "mirrored" and out["results"][0]["winds_aimed"] == 2
+    one = aggregate([_result(0, "square", True)], 0, 1, 1.0, {}).as_dict()
+    assert one["success_by_hand"] == {} and one["winds_aimed"] == 0

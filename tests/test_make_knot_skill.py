@@ -168,3 +168,23 @@ def test_recordings_with_the_needle_laid_are_reused_only_with_it(
     monkeypatch.undo()
     args = [*_args(tmp_path, 1), "--lift-swing", "-5", "5", "--needle-lay", "12"]
     assert script.main(args) == 0  # reused
+
+
+def test_recordings_of_the_mirrored_hand_are_reused_only_with_it(
+    script, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--first-wind -1`` records to its own folders (``_wind-1``, before the swings) and
+    passes the option on; a run of the usual hand does not reuse them."""
+    _recorded(tmp_path / "work", {0: True, 1: True}, name="seeds_0000_0001_wind-1_swing5_-5")
+    calls = _stop_at_recording(script, monkeypatch)
+    with pytest.raises(RuntimeError, match="would record"):
+        script.main([*_args(tmp_path, 1), "--lift-swing", "5", "-5"])  # the usual hand
+    assert "--first-wind" not in calls[0]
+    calls.clear()
+    with pytest.raises(RuntimeError, match="would record"):
+        script.main([*_args(tmp_path, 1), "--first-wind", "-1"])  # no swings: not reused
+    wind = calls[0].index("--first-wind")
+    assert calls[0][wind + 1] == "-1" and calls[0][calls[0].index("--out") + 1].endswith("_wind-1")
+    monkeypatch.undo()
+    args = [*_args(tmp_path, 1), "--first-wind", "-1", "--lift-swing", "5", "-5"]
+    assert script.main(args) == 0  # reused

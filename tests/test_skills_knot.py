@@ -1,5 +1,5 @@
-"""The shipped square-knot skills (skills/knot, skills/knot_one_shot): they load, and plan in
-the light scene."""
+"""The shipped square-knot skills (skills/knot with its mirrored hand, skills/knot_one_shot):
+they load, and plan in the light scene."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 
 from surgsim.evaluation import EvalConfig, draw_episode, load_policy, own_scene
 from surgsim.evaluation.backends import light_start_poses
-from surgsim.policy import Fixtures, SkillPolicy
+from surgsim.policy import Fixtures, HandByFallPolicy, SkillPolicy
 
 SKILLS = Path(__file__).resolve().parents[1] / "skills"
 SKILL = SKILLS / "knot"
@@ -19,8 +19,21 @@ SKILL = SKILLS / "knot"
 @pytest.fixture(scope="module")
 def knot():
     policy = load_policy(SKILL)
-    assert isinstance(policy, SkillPolicy) and policy.reference is not None
+    assert isinstance(policy, HandByFallPolicy)
+    for hand in (policy.usual, policy.mirrored):
+        assert isinstance(hand, SkillPolicy) and hand.reference is not None
+        assert hand.config.aim_winds == 0.012  # both roll out closed loop
     return policy
+
+
+def test_shipped_knot_ties_with_the_mirrored_hand_where_the_tissue_falls_to_minus_y(
+    knot,
+) -> None:
+    cfg = EvalConfig(backend="light")
+    for index, hand in ((0, "usual"), (16, "mirrored"), (28, "usual"), (42, "mirrored")):
+        spec = draw_episode(0, index, cfg)
+        chosen = knot.choose(Fixtures(spec.tissue_pos, spec.tissue_quat))
+        assert chosen is getattr(knot, hand), (index, spec.slope)
 
 
 def _light_starts(spec):
@@ -31,9 +44,11 @@ def _light_starts(spec):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["knot", "knot_one_shot"])
+@pytest.mark.parametrize("name", ["knot", "knot/mirrored", "knot_one_shot"])
 def test_shipped_knot_plans_its_demonstration_in_its_own_scene(name: str) -> None:
     knot = load_policy(SKILLS / name)
+    if isinstance(knot, HandByFallPolicy):
+        knot = knot.usual  # its own scene is level: the usual hand ties
     assert isinstance(knot, SkillPolicy) and knot.reference is not None
     spec = own_scene(SKILLS / name)
     starts = _light_starts(spec)
@@ -64,6 +79,7 @@ def test_shipped_knot_plans_in_a_drawn_scene_with_an_obstacle(knot) -> None:
 
     fx = Fixtures(spec.tissue_pos, spec.tissue_quat, (Sphere(*spec.obstacle),))
     plan = knot.plan(fx, _light_starts(spec), progress=False)
+    assert knot.choose(fx) is knot.mirrored  # it falls towards the stitch's -y and -x
     for tr in plan.tracks.values():
         assert np.isfinite(tr.position).all() and np.all(np.diff(tr.t) > 0)
         # The plan stays in the grippers' workspace about the stitch (10 cm cube).
@@ -75,3 +91,4 @@ def test_the_one_shot_skill_is_learned_from_one_demonstration() -> None:
 
     assert Skill.load(SKILLS / "knot_one_shot").n_demonstrations == 1
     assert Skill.load(SKILL).n_demonstrations > 1
+    assert Skill.load(SKILL / "mirrored").n_demonstrations > 1

@@ -190,6 +190,17 @@ def _text(s: dict) -> str:
             f"{b['fall_x']}{b['fall_y']} {b['successes']}/{b['episodes']}"
             for b in s["success_by_fall"]
         ),
+    ]
+    if s["success_by_hand"]:
+        lines.append(
+            "by hand: "
+            + ", ".join(
+                f"{h} {b['successes']}/{b['episodes']}" for h, b in s["success_by_hand"].items()
+            )
+        )
+    if s["winds_aimed"]:
+        lines.append(f"winds aimed at the strand seen: {s['winds_aimed']}")
+    lines += [
         f"{s['episodes_per_second']:.3g} episodes/s with {s['workers']} worker(s), "
         f"{s['wall_seconds']:.0f} s",
     ]

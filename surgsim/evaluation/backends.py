@@ -20,7 +20,7 @@ from surgsim.errors import SurgsimError
 from surgsim.evaluation.config import EvalConfig
 from surgsim.evaluation.episodes import EpisodeSpec
 from surgsim.evaluation.result import EpisodeResult, failure_cause
-from surgsim.policy import Fixtures, PolicyPlan, ReplayPolicy, SkillPolicy
+from surgsim.policy import Fixtures, HandByFallPolicy, PolicyPlan, ReplayPolicy, SkillPolicy
 from surgsim.scoring import KnotScoreConfig, SecurityConfig, SutureScore, score_suture
 
 if TYPE_CHECKING:
@@ -115,7 +115,7 @@ def _fixtures(spec: EpisodeSpec, scene_config) -> Fixtures:
 
 
 def run_robot(
-    policy: SkillPolicy | ReplayPolicy,
+    policy: SkillPolicy | ReplayPolicy | HandByFallPolicy,
     spec: EpisodeSpec,
     config: EvalConfig,
     on_frame: FrameCallback | None = None,
@@ -127,6 +127,13 @@ def run_robot(
     from surgsim.tasks import robot
 
     clock = time.perf_counter()
+    if isinstance(policy, HandByFallPolicy):
+        policy = policy.choose(Fixtures(spec.tissue_pos, spec.tissue_quat))
+    if isinstance(policy, SkillPolicy) and policy.config.aim_winds > 0:
+        return failed_result(
+            spec, "plan", "PolicyConfig.aim_winds (the closed loop) runs in the light backend "
+            "only; the robot backend runs plans open loop (set aim_winds 0)", clock,
+        )  # fmt: skip
     obstacles = ()
     if spec.obstacle is not None:
         obstacles = (Obstacle("sphere", spec.obstacle[0], (spec.obstacle[1],)),)
@@ -244,7 +251,7 @@ def light_config(spec: EpisodeSpec) -> LightConfig:
 
 
 def run_light(
-    policy: SkillPolicy | ReplayPolicy,
+    policy: SkillPolicy | ReplayPolicy | HandByFallPolicy,
     spec: EpisodeSpec,
     config: EvalConfig,
     on_frame: FrameCallback | None = None,
@@ -258,6 +265,7 @@ def run_light(
     """
     from surgsim.flow import Sphere
     from surgsim.sim.light import LightScene
+    from surgsim.tasks.aiming import execute_aimed
     from surgsim.tasks.mocap import execute_plan, rest
 
     clock = time.perf_counter()
@@ -268,24 +276,42 @@ def run_light(
     model, data = scene.model, scene.data
     starts = light_start_poses(scene)
     obstacles = () if spec.obstacle is None else (Sphere(spec.obstacle[0], spec.obstacle[1]),)
+    fixtures = Fixtures(spec.tissue_pos, spec.tissue_quat, obstacles)
+    hand = ""
+    if isinstance(policy, HandByFallPolicy):
+        chosen = policy.choose(fixtures)
+        hand = "mirrored" if chosen is policy.mirrored else "usual"
+        policy = chosen
     try:
-        plan = policy.plan(Fixtures(spec.tissue_pos, spec.tissue_quat, obstacles), starts, False)
+        plan = policy.plan(fixtures, starts, False)
         tracks = cut_plan(plan, config.time_limit)
     except SurgsimError as exc:
-        return failed_result(spec, "plan", str(exc), clock)
+        return dataclasses.replace(failed_result(spec, "plan", str(exc), clock), hand=hand)
     every = max(1, round(1.0 / (30.0 * model.opt.timestep)))  # steps per video frame
 
     def film(k: int) -> None:
         if on_frame is not None and k % every == 0:
             on_frame(model, data)
 
-    run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False, on_step=film)
+    aim = policy.config.aim_winds if isinstance(policy, SkillPolicy) else 0.0
+    aimed = 0
+    if aim > 0:
+        # Closed loop: each wind aimed at the strand seen as it begins.
+        closed = execute_aimed(
+            scene, Demonstration(tracks, plan.rate_hz), np.asarray(spec.tissue_quat), aim,
+            on_step=film,
+        )  # fmt: skip
+        run, aimed = closed.result, sum(a.moved for a in closed.aims)
+    else:
+        run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False, on_step=film)
     for side, (pos, quat) in light_start_poses(scene).items():
         scene.set_gripper(side, pos, quat, 1.0)  # open where they are
     rest(scene, config.settle_seconds(), on_step=None if on_frame is None else film)
     if _unstable(data):
-        return failed_result(spec, "unstable", _unstable(data), clock)
-    security = SecurityConfig() if config.pull_test else None
-    knot = KnotScoreConfig(use_topoly=config.use_topoly)
-    score = score_suture(model, data, scene.suture, knot=knot, security=security)
-    return _scored(spec, score, config, run.steps * model.opt.timestep, clock)
+        result = failed_result(spec, "unstable", _unstable(data), clock)
+    else:
+        security = SecurityConfig() if config.pull_test else None
+        knot = KnotScoreConfig(use_topoly=config.use_topoly)
+        score = score_suture(model, data, scene.suture, knot=knot, security=security)
+        result = _scored(spec, score, config, run.steps * model.opt.timestep, clock)
+    return dataclasses.replace(result, hand=hand, winds_aimed=aimed)

@@ -107,6 +107,8 @@ class EvalReport:
             "failures": {c: failures[c] for c in FAILURE_CAUSES if failures[c]},
             "success_by_tilt": _by_tilt(eps, scenes),
             "success_by_fall": _by_fall(eps, scenes),
+            "success_by_hand": _by_hand(eps),
+            "winds_aimed": sum(e.winds_aimed for e in eps),
             "wall_seconds": self.wall_seconds,
             "episodes_per_second": self.n / self.wall_seconds if self.wall_seconds > 0 else None,
             "results": results,
@@ -174,6 +176,18 @@ def _by_fall(
             groups.items(), key=lambda item: tuple(FALL_SIDES.index(s) for s in item[0])
         )
     ]  # fmt: skip
+
+
+def _by_hand(eps: Sequence[EpisodeResult]) -> dict[str, dict[str, int]]:
+    """Successes and episodes per hand rolled out (``EpisodeResult.hand``); empty for a skill
+    of one hand."""
+    out: dict[str, dict[str, int]] = {}
+    for e in eps:
+        if e.hand:
+            entry = out.setdefault(e.hand, {"successes": 0, "episodes": 0})
+            entry["successes"] += int(e.success)
+            entry["episodes"] += 1
+    return out
 
 
 def _rate(eps: Sequence[EpisodeResult]) -> float | None:

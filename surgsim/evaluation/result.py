@@ -43,6 +43,9 @@ class EpisodeResult:
             what the trocar's tissue would be stretched by.
         obstacle: the episode had an obstacle.
         wall_seconds: wall-clock time of the episode.
+        hand: with a skill of each hand (``by_fall.json``), the one rolled out, ``"usual"`` or
+            ``"mirrored"``; "" for a skill of one.
+        winds_aimed: winds moved onto the strand seen (``PolicyConfig.aim_winds``); 0 open loop.
     """
 
     index: int
@@ -61,6 +64,8 @@ class EpisodeResult:
     peak_port_offset: float
     obstacle: bool
     wall_seconds: float
+    hand: str = ""
+    winds_aimed: int = 0
 
     def as_dict(self) -> dict[str, object]:
         """JSON-serialisable fields (NaN as ``None``)."""

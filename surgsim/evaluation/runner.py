@@ -11,9 +11,11 @@ from surgsim.evaluation.backends import FrameCallback, failed_result, run_light,
 from surgsim.evaluation.config import EvalConfig
 from surgsim.evaluation.episodes import EpisodeSpec, draw_episode
 from surgsim.evaluation.result import EpisodeResult
-from surgsim.policy import PolicyConfig, ReplayPolicy, SkillPolicy
+from surgsim.policy import HandByFallPolicy, PolicyConfig, ReplayPolicy, SkillPolicy
+from surgsim.policy.by_fall import MIRROR_BAND
 
 __all__ = [
+    "BY_FALL_NAME",
     "FIXTURES_NAME",
     "POLICY_NAME",
     "REFERENCE_NAME",
@@ -30,24 +32,71 @@ POLICY_NAME = "policy.json"
 #: Optional file in a skill folder: the demonstration's stitch pose, JSON
 #: ``{"stitch_pos": [x, y, z], "stitch_quat": [w, x, y, z]}`` (default: the nominal stitch).
 FIXTURES_NAME = "fixtures.json"
+#: Optional file in a skill folder: a skill of the mirrored hand to tie with where the tissue
+#: falls towards the stitch's -y (and not towards its +x), JSON ``{"mirrored": "<folder in
+#: the skill folder>", "band": 0.04}`` (:class:`surgsim.policy.HandByFallPolicy`; ``band``
+#: optional).
+BY_FALL_NAME = "by_fall.json"
 
 
 def load_policy(
     skill_dir: str | Path, policy: PolicyConfig | None = None, replay: bool = False
-) -> SkillPolicy | ReplayPolicy:
+) -> SkillPolicy | ReplayPolicy | HandByFallPolicy:
     """The policy of the skill in folder ``skill_dir``; its ``reference.npz`` (a
     demonstration file), ``policy.json`` (PolicyConfig fields, unless ``policy`` is given) and
     ``fixtures.json`` (the demonstrated stitch pose, which replaces
     ``PolicyConfig.source_stitch_*``) are used when present. ``replay``: the reference
     demonstration itself moved rigidly with the stitch (:class:`ReplayPolicy`, the control
-    experiment), which needs ``reference.npz``."""
+    experiment), which needs ``reference.npz``. With ``by_fall.json`` the folder's skill is the
+    usual hand's and the folder it names the mirrored hand's (:class:`HandByFallPolicy`;
+    ``replay`` replays the usual hand's demonstration)."""
+    folder = Path(skill_dir)
+    usual = _load_one(folder, policy, replay)
+    by_fall = folder / BY_FALL_NAME
+    if replay or not by_fall.is_file():
+        return usual
+    mirrored_dir, band = _by_fall_file(by_fall)
+    mirrored = _load_one(mirrored_dir, policy, False)
+    assert isinstance(usual, SkillPolicy) and isinstance(mirrored, SkillPolicy)
+    return HandByFallPolicy(usual, mirrored, band)
+
+
+def _by_fall_file(path: Path) -> tuple[Path, float]:
+    """The mirrored skill's folder and the band of a skill folder's ``by_fall.json``."""
+    import json
+
+    try:
+        values = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise SurgsimError(f"{path}: not a readable JSON file ({exc})") from None
+    if (
+        not isinstance(values, dict)
+        or not isinstance(values.get("mirrored"), str)
+        or set(values) - {"mirrored", "band"}
+    ):
+        raise SurgsimError(
+            f'{path}: expected {{"mirrored": "<folder>", "band": 0.04}} ("band" optional), got '
+            f"{values!r}"
+        )
+    folder = path.parent / values["mirrored"]
+    if not folder.is_dir():
+        raise SurgsimError(f"{path}: mirrored: no skill folder {folder}")
+    band = values.get("band", MIRROR_BAND)
+    if isinstance(band, bool) or not isinstance(band, int | float) or not 0 < band < 1:
+        raise SurgsimError(f"{path}: band {band!r}, expected a number between 0 and 1")
+    return folder, float(band)
+
+
+def _load_one(
+    folder: Path, policy: PolicyConfig | None, replay: bool
+) -> SkillPolicy | ReplayPolicy:
+    """:func:`load_policy` of one skill folder, without ``by_fall.json``."""
     import dataclasses
     import json
 
     from surgsim.demonstration import load_demonstration
     from surgsim.skill import Skill
 
-    folder = Path(skill_dir)
     skill = Skill.load(folder)
     ref_path = folder / REFERENCE_NAME
     reference = load_demonstration(ref_path) if ref_path.is_file() else None
@@ -104,7 +153,8 @@ def _policy_file(path: Path) -> PolicyConfig:
 def own_scene(skill_dir: str | Path) -> EpisodeSpec:
     """The scene the skill's reference demonstration was recorded in (``fixtures.json``'s
     stitch pose; no obstacle, no start offset), as episode 0 of seed 0."""
-    cfg = load_policy(skill_dir).config
+    pol = load_policy(skill_dir)
+    cfg = (pol.usual if isinstance(pol, HandByFallPolicy) else pol).config
     return EpisodeSpec(
         index=0,
         seed=0,
@@ -118,7 +168,7 @@ def own_scene(skill_dir: str | Path) -> EpisodeSpec:
 @lru_cache(maxsize=4)
 def _cached_policy(
     skill_dir: str, policy: PolicyConfig | None, replay: bool
-) -> SkillPolicy | ReplayPolicy:
+) -> SkillPolicy | ReplayPolicy | HandByFallPolicy:
     # One policy per worker process: its flows (one per primitive group) are reused.
     return load_policy(skill_dir, policy, replay)
 

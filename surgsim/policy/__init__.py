@@ -5,10 +5,12 @@
 * :class:`PolicyConfig` -- its parameters.
 * :class:`ReplayPolicy` -- a demonstration replayed rigidly at a scene's stitch (the control).
 * :class:`Fixtures` -- a scene's stitch pose and obstacles (``Fixtures.from_scene_config``).
+* :class:`HandByFallPolicy` -- a skill of each hand, the hand chosen by the tissue's fall.
 """
 
 from __future__ import annotations
 
+from surgsim.policy.by_fall import HandByFallPolicy, fall_line
 from surgsim.policy.config import PolicyConfig
 from surgsim.policy.fixtures import Fixtures, pose_matrix, reanchor
 from surgsim.policy.history import DemonstratedPath, demonstrated_path
@@ -18,6 +20,7 @@ from surgsim.policy.skill_policy import PlannedSegment, PolicyPlan, SkillPolicy,
 __all__ = [
     "DemonstratedPath",
     "Fixtures",
+    "HandByFallPolicy",
     "PlannedSegment",
     "PolicyConfig",
     "PolicyPlan",
@@ -25,6 +28,7 @@ __all__ = [
     "SkillPolicy",
     "StartPose",
     "demonstrated_path",
+    "fall_line",
     "pose_matrix",
     "reanchor",
 ]

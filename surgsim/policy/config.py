@@ -52,6 +52,12 @@ class PolicyConfig:
             plan keeps the demonstrated schedule, dwells included, and the arms stay
             synchronised as demonstrated; False keeps the flow's own clock (arms drift apart
             by the groups' mean speeds and the phase stop).
+        chunk_tolerance: a chunk's recording straying farther than this from its chord (m)
+            is replayed rather than replaced by the direct connection.
+        aim_winds: roll the plan out closed loop: as each wind the plan makes begins, move it
+            onto the strand the other gripper holds where that is seen at most this far (m)
+            off the wind circle's centre (:func:`surgsim.tasks.aiming.execute_aimed`, the
+            light scene); 0 (default) runs the plan as made, open loop.
     """
 
     flow: FlowConfig = field(default_factory=FlowConfig)
@@ -68,6 +74,7 @@ class PolicyConfig:
     keep_timing: bool = True
     plane_offset: bool = True
     chunk_tolerance: float = 0.0005
+    aim_winds: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.flow, FlowConfig):
@@ -83,6 +90,7 @@ class PolicyConfig:
             ("max_deviation", self.max_deviation > 0, "> 0"),
             ("max_speed", self.max_speed > 0, "> 0"),
             ("chunk_tolerance", self.chunk_tolerance > 0, "> 0"),
+            ("aim_winds", bool(np.isfinite(self.aim_winds) and self.aim_winds >= 0), ">= 0 m"),
         )
         for name, ok, expected in checks:
             if not ok:

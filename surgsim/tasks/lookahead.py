@@ -27,7 +27,6 @@ from surgsim.tasks.mocap import (
     TAIL_OFFSET,
     ExecutionResult,
     _checked_name,
-    _joined,
     _phase_start,
     _plan_inputs,
     _reads,
@@ -35,6 +34,7 @@ from surgsim.tasks.mocap import (
     _scene_params,
     _spliced,
     execute_plan,
+    joined_results,
     settle_and_score,
 )
 from surgsim.tasks.scripted import KnotParams, ScriptedKnot, scripted_knot, target_name
@@ -157,7 +157,10 @@ def tie_with_lookahead(
 
     def finish(tries_used: list[int], reading: Reading | None = None) -> LookaheadRun:
         return LookaheadRun(
-            ScriptedKnot(run, tuple(phases), base), _joined(parts), tuple(tries_used), reading
+            ScriptedKnot(run, tuple(phases), base),
+            joined_results(parts),
+            tuple(tries_used),
+            reading,
         )
 
     reading: Reading | None = None

@@ -42,11 +42,13 @@ __all__ = [
     "execute_plan",
     "grasp_vertices",
     "held_thread_vertex",
+    "joined_results",
     "light_knot_plan",
     "long_end_offset",
     "open_jaws",
     "rest",
     "settle_and_score",
+    "strand_crossing",
     "tie_light_knot",
     "tie_scripted",
     "varied_config",
@@ -80,7 +82,7 @@ class ExecutionResult:
         return self.steps / self.wall_s if self.wall_s > 0 else float("nan")
 
 
-def _joined(parts: list[ExecutionResult]) -> ExecutionResult:
+def joined_results(parts: list[ExecutionResult]) -> ExecutionResult:
     """One result for a plan run in consecutive pieces."""
     return ExecutionResult(
         steps=sum(p.steps for p in parts),
@@ -310,8 +312,22 @@ def long_end_offset(scene: LightScene, params: KnotParams, k: int) -> np.ndarray
     from surgsim.tasks.scripted import wrap_circle
 
     centre, axis, _ = wrap_circle(params, k)
+    best = strand_crossing(scene, centre, axis, "left")
+    if best is None:
+        return None
+    rot = quat_to_mat(np.asarray(params.stitch_quat, dtype=float))
+    return rot.T @ (best - centre)
+
+
+def strand_crossing(
+    scene: LightScene, centre: np.ndarray, axis: np.ndarray, holder: str
+) -> np.ndarray | None:
+    """Where the strand ``holder``'s jaws hold crosses the plane through ``centre`` (3,) m
+    with normal ``axis`` (3,): the crossing nearest ``centre``, world (3,) m, or ``None`` when
+    the strand does not cross it. The strand is the thread from the tissue exit to the vertex
+    those jaws hold (to the thread's end where they hold none): the long end, for the left."""
     pts = scene.thread_points()
-    held = held_thread_vertex(scene, "left")
+    held = held_thread_vertex(scene, holder)
     end = len(pts) - 1 if held is None else held
     strand = pts[scene.suture.held_vertices[-1] : end + 1]
     h = (strand - centre) @ axis
@@ -322,10 +338,7 @@ def long_end_offset(scene: LightScene, params: KnotParams, k: int) -> np.ndarray
         point = strand[i] + h[i] / (h[i] - h[i + 1]) * (strand[i + 1] - strand[i])
         if best is None or np.linalg.norm(point - centre) < np.linalg.norm(best - centre):
             best = point
-    if best is None:
-        return None
-    rot = quat_to_mat(np.asarray(params.stitch_quat, dtype=float))
-    return rot.T @ (best - centre)
+    return best
 
 
 #: Plan time into a throw's pull at which the re-winding expert reads the knot between the
@@ -525,7 +538,7 @@ def tie_scripted(
         wind_t = _phase_start(knot, f"throw{k}/wind")
         if closed_loop:
             if not upto(wind_t + offset):
-                return ScriptedKnot(run, tuple(phases), base), _joined(parts)
+                return ScriptedKnot(run, tuple(phases), base), joined_results(parts)
             seen = long_end_offset(scene, params, k)
             if seen is not None and np.linalg.norm(seen) <= max_wrap_shift:
                 seen[2] = max(seen[2], 0.0)
@@ -541,7 +554,7 @@ def tie_scripted(
             pull = _phase_start(knot, f"throw{k}/pull") + offset
             check = _sample_index(run, pull + CHECK_INTO_PULL)
             if not upto(check / run.rate_hz):
-                return ScriptedKnot(run, tuple(phases), base), _joined(parts)
+                return ScriptedKnot(run, tuple(phases), base), joined_results(parts)
             if attempt == rewinds or _reads(scene, name):
                 break
             step = rng.normal(size=3)
@@ -556,7 +569,7 @@ def tie_scripted(
             run, phases, offset = _spliced(run, phases, knot, k, wind, back_from=check)
             wind_t = _phase_start(knot, f"throw{k}/wind")
     upto(float(run.arms["left"].t[-1]))
-    return ScriptedKnot(run, tuple(phases), base), _joined(parts)
+    return ScriptedKnot(run, tuple(phases), base), joined_results(parts)
 
 
 class Crossings(NamedTuple):
