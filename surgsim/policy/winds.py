@@ -89,6 +89,16 @@ def _circle(pts: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64], flo
     return centre, axis, float(np.sqrt(max(sol[2] + sol[:2] @ sol[:2], 0.0)))
 
 
+def _odd(samples: float) -> int:
+    """The odd number of samples nearest ``samples`` (at least 1)."""
+    return max(1, round(samples)) | 1
+
+
+def _box(values: NDArray, n: int) -> NDArray[np.float64]:
+    """The moving average of ``values`` (N,) over ``n`` (odd) samples, the ends held."""
+    return np.convolve(np.pad(values, n // 2, mode="edge"), np.full(n, 1.0 / n), "valid")
+
+
 def find_winds(
     track: ArmTrack,
     *,
@@ -131,13 +141,10 @@ def find_winds(
     t, raw = np.asarray(track.t, dtype=float), np.asarray(track.position, dtype=float)
     if len(t) < 2:
         return []
+    dt = max(float(np.median(np.diff(t))), 1e-9)
     # Positions averaged over one tremor period (0.1 s; 8-12 Hz in the scripted and human
     # hands): a tremor's 0.3-0.6 mm would otherwise throw single samples off the circle.
-    box = max(1, round(0.1 / max(float(np.median(np.diff(t))), 1e-9))) | 1
-    pos = np.column_stack([
-        np.convolve(np.pad(raw[:, j], box // 2, mode="edge"), np.full(box, 1.0 / box), "valid")
-        for j in range(3)
-    ])  # fmt: skip
+    pos = np.column_stack([_box(raw[:, j], _odd(0.1 / dt)) for j in range(3)])
     sub = np.arange(0, len(t), step)
     sweep, radius, spread = _window_sweeps(t[sub], pos[sub], window)
     hit = (sweep >= min_sweep) & (radius >= lo) & (radius <= hi) & (spread <= max_spread)
@@ -168,9 +175,8 @@ def find_winds(
         # the earliest after it over which the angle changes less than ``turn_tolerance`` for
         # 0.2 s (the presented tip's dwell, the wound tip's); without one, from the lowest
         # angle before the middle to the highest after it.
-        dt = max(float(np.median(np.diff(t))), 1e-9)
-        k = max(1, round(0.2 / dt)) | 1
-        smooth = np.convolve(np.pad(ang, k // 2, mode="edge"), np.full(k, 1.0 / k), "valid")
+        k = _odd(0.2 / dt)
+        smooth = _box(ang, k)
         at = mid - first
         turned = smooth if smooth[-1] >= smooth[0] else -smooth
         start, end = first + int(np.argmin(turned[: at + 1])), first + at
