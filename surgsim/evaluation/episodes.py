@@ -17,6 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from surgsim.errors import SurgsimError
 from surgsim.evaluation.config import EvalConfig
+from surgsim.policy.by_fall import world_down
 
 __all__ = ["NOMINAL_STITCH", "EpisodeSpec", "draw_episode"]
 
@@ -45,9 +46,9 @@ class EpisodeSpec:
     obstacle: tuple[tuple[float, float, float], float] | None
 
     def _down(self) -> np.ndarray:
-        """The world's down (-z) in the stitch frame: (3,)."""
-        turn = Rotation.from_quat(np.asarray(self.tissue_quat)[[1, 2, 3, 0]])
-        return turn.inv().apply([0.0, 0.0, -1.0])
+        """The world's down (-z) in the stitch frame: (3,). The same as the policy's hand
+        choice reads (:func:`surgsim.policy.by_fall.world_down`)."""
+        return world_down(self.tissue_quat)
 
     @property
     def slope(self) -> tuple[float, float]:

@@ -11,25 +11,32 @@ above ``band``).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
+from numpy.typing import NDArray
 
 from surgsim.errors import SurgsimError
 from surgsim.policy.fixtures import Fixtures, quat_wxyz_to_matrix
 from surgsim.policy.skill_policy import PolicyPlan, SkillPolicy, StartPose
 
-__all__ = ["MIRROR_BAND", "HandByFallPolicy", "fall_line"]
+__all__ = ["MIRROR_BAND", "HandByFallPolicy", "fall_line", "world_down"]
 
 #: The fall line's y part (the sine of the tissue's tilt towards the stitch's y) beyond which
 #: the mirrored hand ties; the evaluation's ``success_by_fall`` splits at the same 0.04.
 MIRROR_BAND = 0.04
 
 
+def world_down(stitch_quat: Sequence[float]) -> NDArray[np.float64]:
+    """The world's down (-z, gravity's direction in every scene) in the stitch frame of
+    quaternion ``stitch_quat`` (w, x, y, z): (3,) unit vector."""
+    return quat_wxyz_to_matrix(stitch_quat).T @ np.array([0.0, 0.0, -1.0])
+
+
 def fall_line(fixtures: Fixtures) -> tuple[float, float]:
     """The tissue's fall line at the stitch: the world's down (-z) in the stitch frame's x and
     y (its length is the sine of the tissue's tilt; (0, 0) on level tissue)."""
-    down = quat_wxyz_to_matrix(fixtures.stitch_quat).T @ np.array([0.0, 0.0, -1.0])
+    down = world_down(fixtures.stitch_quat)
     return float(down[0]), float(down[1])
 
 
