@@ -4,15 +4,20 @@
 grippers; the robots cannot tie the scripted knot through the ribcage ports yet):
 
 1. the scripted expert (:func:`surgsim.tasks.mocap.tie_light_knot`) ties the square knot for
-   each demonstration seed, in parallel processes; its plans are the demonstrations
-   (``surgsim-demonstration/1`` files), and only the ones that tied the square knot and held
-   the 1 N pull test are learned from;
-2. learning (:func:`surgsim.learning.learn`, paper II-C 1-3) makes a skill of them, saved with
-   its reference demonstration and that demonstration's stitch pose, so it can be rolled out;
+   each demonstration seed, with the usual hand and (``mirrored_seeds``) with the mirrored
+   hand, in parallel processes; its plans are the demonstrations (``surgsim-demonstration/1``
+   files), and only the ones that tied the square knot and held the 1 N pull test are learned
+   from;
+2. learning (:func:`surgsim.learning.learn`, paper II-C 1-3) makes a skill of each hand's,
+   saved with its reference demonstration and that demonstration's stitch pose, so it can be
+   rolled out; the mirrored hand's goes into the usual's folder as ``mirrored/``, named by its
+   ``by_fall.json`` (:class:`surgsim.policy.HandByFallPolicy`, as ``skills/knot``);
 3. the skill is instantiated through the flow (:class:`surgsim.policy.SkillPolicy`) in a new
-   randomised scene with an obstacle near the tissue (:func:`surgsim.evaluation.draw_episode`)
-   and rolled out (:func:`surgsim.evaluation.run_episode`), filmed from the stereo endoscope and
-   the overview camera, and scored (knot type, the pull test, tightness);
+   randomised scene with an obstacle near the tissue (:func:`surgsim.evaluation.draw_episode`),
+   with the hand the tissue's fall line calls for, its winds aimed at the long end
+   (``aim_winds``), and rolled out (:func:`surgsim.evaluation.run_episode`), filmed from the
+   stereo endoscope and the overview camera, and scored (knot type, the pull test,
+   tightness);
 4. plots: the demonstrations with their significant points and primitives (paper Fig. 5) and
    the winding primitive's flow field with its particle (Fig. 7).
 """
@@ -36,6 +41,7 @@ from surgsim.render import EYE_SIZE
 
 __all__ = [
     "KNOT_POLICY",
+    "MIRRORED_SWING",
     "KnotDemoConfig",
     "finish_skill",
     "knot_demo",
@@ -51,6 +57,12 @@ __all__ = [
 #: and the knot is lost by less.
 KNOT_POLICY: dict[str, float] = {"max_deviation": 0.0005}
 
+#: The mirrored hand's lift swings (m, one per throw; :attr:`KnotParams.lift_swing`), with its
+#: first throw wound the other way (``first_wind`` -1): each swing towards the side its wind
+#: starts from, as ``skills/knot/mirrored`` was recorded. Without them the mirrored tie of the
+#: demo's seed 0 reads a half knot (2026-12-25).
+MIRRORED_SWING: tuple[float, float] = (0.005, -0.005)
+
 
 @dataclass(frozen=True)
 class KnotDemoConfig:
@@ -60,6 +72,13 @@ class KnotDemoConfig:
         demo_seeds: episode seeds of the scripted demonstrations (tissue pose, tremor and
             timing are drawn per seed, as ``python -m surgsim.tasks.mocap``); the defaults are
             seeds whose scripted square knot ties and holds.
+        mirrored_seeds: episode seeds of the mirrored hand's demonstrations (first throw wound
+            the other way, :data:`MIRRORED_SWING`), learned into the skill's ``mirrored/``; the
+            rollout takes that hand where the tissue falls towards the stitch's -y
+            (:class:`surgsim.policy.HandByFallPolicy`). Empty: the usual hand only.
+        aim_winds: :attr:`surgsim.policy.PolicyConfig.aim_winds` of both skills (m; each
+            wind aimed at the long end seen as it begins, moved at most this far; 0: open
+            loop).
         scene_seed: seed of the new randomised scene the learned skill is rolled out in.
         workers: processes recording the demonstrations in parallel.
         video_fps: frames per second of the video, a divisor of 30 (episodes are filmed at 30
@@ -68,6 +87,8 @@ class KnotDemoConfig:
     """
 
     demo_seeds: tuple[int, ...] = (0, 1)
+    mirrored_seeds: tuple[int, ...] = (0, 1)
+    aim_winds: float = 0.012
     scene_seed: int = 1
     workers: int = 2
     video_fps: int = 15
@@ -77,6 +98,14 @@ class KnotDemoConfig:
         if not self.demo_seeds or any(int(s) < 0 for s in self.demo_seeds):
             raise SurgsimError(
                 f"KnotDemoConfig.demo_seeds: expected seeds >= 0, got {self.demo_seeds!r}"
+            )
+        if any(int(s) < 0 for s in self.mirrored_seeds):
+            raise SurgsimError(
+                f"KnotDemoConfig.mirrored_seeds: expected seeds >= 0, got {self.mirrored_seeds!r}"
+            )
+        if not (np.isfinite(self.aim_winds) and self.aim_winds >= 0):
+            raise SurgsimError(
+                f"KnotDemoConfig.aim_winds: expected a distance >= 0 (m), got {self.aim_winds!r}"
             )
         if self.scene_seed < 0:
             raise SurgsimError(f"KnotDemoConfig.scene_seed: expected >= 0, got {self.scene_seed}")
@@ -92,8 +121,12 @@ class KnotDemoConfig:
 def output_files(out: Path, config: KnotDemoConfig) -> dict[str, Path]:
     """The files :func:`knot_demo` writes under ``out``, by role."""
     files = {f"demo_{s}": out / "demos" / f"light_{s}.npz" for s in config.demo_seeds}
+    for s in config.mirrored_seeds:
+        files[f"demo_mirrored_{s}"] = out / "demos" / f"light_mirrored_{s}.npz"
+    files.update(skill=out / "skill" / "skill.json")
+    if config.mirrored_seeds:
+        files.update(mirrored_skill=out / "skill" / "mirrored" / "skill.json")
     files.update(
-        skill=out / "skill" / "skill.json",
         learning_plot=out / "learning.png",
         flow_plot=out / "flow.png",
         video=out / "knot.mp4",
@@ -102,27 +135,34 @@ def output_files(out: Path, config: KnotDemoConfig) -> dict[str, Path]:
     return files
 
 
-def _tie(seed: int) -> object:
+def _tie(job: tuple[int, bool]) -> object:
     from surgsim.tasks.mocap import tie_light_knot
+    from surgsim.tasks.scripted import KnotParams
 
-    return tie_light_knot(seed, progress=False)
+    seed, mirrored = job
+    params = KnotParams(first_wind=-1, lift_swing=MIRRORED_SWING) if mirrored else None
+    return tie_light_knot(seed, params, progress=False)
 
 
-def record_light_demos(seeds: Sequence[int], workers: int = 2) -> list[object]:
-    """The scripted square knot tied in the light scene of each seed, in ``workers`` processes.
+def record_light_demos(
+    seeds: Sequence[int], workers: int = 2, mirrored: Sequence[int] = ()
+) -> list[object]:
+    """The scripted square knot tied in the light scene of each seed, in ``workers`` processes:
+    with the usual hand for ``seeds``, then with the mirrored hand (first throw wound the other
+    way, :data:`MIRRORED_SWING`) for ``mirrored``.
 
     Returns:
-        One :class:`surgsim.tasks.mocap.LightKnotResult` per seed, in order.
+        One :class:`surgsim.tasks.mocap.LightKnotResult` per seed, in that order.
     """
-    seeds = [int(s) for s in seeds]
-    if workers <= 1 or len(seeds) == 1:
-        return [_tie(s) for s in seeds]
+    jobs = [(int(s), False) for s in seeds] + [(int(s), True) for s in mirrored]
+    if workers <= 1 or len(jobs) == 1:
+        return [_tie(j) for j in jobs]
     import multiprocessing
 
     # Spawned, not forked: a forked child would inherit this process's OpenGL context.
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(min(workers, len(seeds)), mp_context=ctx) as pool:
-        return list(pool.map(_tie, seeds))
+    with ProcessPoolExecutor(min(workers, len(jobs)), mp_context=ctx) as pool:
+        return list(pool.map(_tie, jobs))
 
 
 def knot_demo(
@@ -151,7 +191,7 @@ def knot_demo(
 
     from surgsim.demonstration import save_demonstration
     from surgsim.evaluation import EvalConfig, draw_episode
-    from surgsim.learning import learn
+    from surgsim.evaluation.runner import BY_FALL_NAME
     from surgsim.plots.learning import plot_learning
 
     cfg = config or KnotDemoConfig()
@@ -166,33 +206,64 @@ def knot_demo(
     timing: dict[str, float] = {}
 
     seeds = ", ".join(str(s) for s in cfg.demo_seeds)
-    print(f"1. the scripted expert ties the square knot (light scene, seeds {seeds}) ...", file=log)
-    results = record_light_demos(cfg.demo_seeds, cfg.workers)
+    mirrored = ", ".join(str(s) for s in cfg.mirrored_seeds)
+    hands = f"seeds {seeds}" + (f"; mirrored hand, seeds {mirrored}" if mirrored else "")
+    print(f"1. the scripted expert ties the square knot (light scene, {hands}) ...", file=log)
+    results = record_light_demos(cfg.demo_seeds, cfg.workers, cfg.mirrored_seeds)
+    jobs = [("usual", s) for s in cfg.demo_seeds] + [("mirrored", s) for s in cfg.mirrored_seeds]
     demos = []
-    for seed, r in zip(cfg.demo_seeds, results, strict=True):
-        path = files[f"demo_{seed}"]
+    for (hand, seed), r in zip(jobs, results, strict=True):
+        path = files[f"demo_{seed}" if hand == "usual" else f"demo_mirrored_{seed}"]
         save_demonstration(r.demonstration, path, force=force)
         pose = {"tissue_pos": list(r.stitch_pos), "tissue_quat": list(r.stitch_quat)}
-        demos.append({"seed": seed, "file": str(path), **r.summary(), **pose})
-        print(f"   seed {seed}: {r.knot_name} ({r.knot_type}), held {r.held} -> {path}", file=log)
-    good = [(d, r) for d, r in zip(demos, results, strict=True) if r.success]
+        demos.append({"seed": seed, "hand": hand, "file": str(path), **r.summary(), **pose})
+        who = "" if hand == "usual" else " (mirrored hand)"
+        print(
+            f"   seed {seed}{who}: {r.knot_name} ({r.knot_type}), held {r.held} -> {path}",
+            file=log,
+        )
     timing["record"] = time.perf_counter() - clock
-    if not good:
+    good = {
+        hand: [
+            (d, r) for d, r in zip(demos, results, strict=True) if r.success and d["hand"] == hand
+        ]
+        for hand in ("usual", "mirrored")
+    }
+    if not good["usual"]:
         raise SurgsimError(
             f"demo: no scripted demonstration (seeds {seeds}) tied the square knot and held; "
             "nothing to learn from (choose other --demo-seeds)"
         )
 
     step = time.perf_counter()
-    print(f"2. learning the skill from the {len(good)} that tied and held ...", file=log)
-    learned = learn([r.demonstration for _, r in good], progress=None)
+    print(f"2. learning the skill from the {len(good['usual'])} that tied and held ...", file=log)
+    policy = {**KNOT_POLICY, "aim_winds": float(cfg.aim_winds)}
     skill_dir = files["skill"].parent
-    learned.skill.save(skill_dir, force=force)
-    ref = good[learned.skill.reference_demo][0]
-    finish_skill(skill_dir, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], KNOT_POLICY)
+    learned = _learn_into(good["usual"], skill_dir, policy, force)
     plot_learning(learned, files["learning_plot"], demo=learned.skill.reference_demo, force=force)
     groups = len(learned.skill.groups)
     print(f"   {groups} primitive groups -> {skill_dir}/, plot {files['learning_plot']}", file=log)
+    skills = {"usual": _skill_summary(learned, good["usual"], skill_dir)}
+    by_fall = skill_dir / BY_FALL_NAME
+    if good["mirrored"]:
+        mirrored_dir = skill_dir / "mirrored"
+        learned_m = _learn_into(good["mirrored"], mirrored_dir, policy, force)
+        by_fall.write_text(json.dumps({"mirrored": "mirrored"}, indent=1) + "\n")
+        skills["mirrored"] = _skill_summary(learned_m, good["mirrored"], mirrored_dir)
+        print(
+            f"   the mirrored hand's skill, from the {len(good['mirrored'])} of its demonstrations "
+            f"that tied and held ({len(learned_m.skill.groups)} groups) -> {mirrored_dir}/",
+            file=log,
+        )
+    elif by_fall.exists():
+        # Earlier output (overwritten with --force) of a run with the mirrored hand: without
+        # this run's mirrored skill its by_fall.json would roll an old one out.
+        by_fall.unlink()
+    if cfg.mirrored_seeds and not good["mirrored"]:
+        print(
+            "   no mirrored-hand demonstration tied and held: the usual hand ties everywhere",
+            file=log,
+        )
     winding = most_winding_group(learned.skill)
     flow = plot_flow_of(learned.skill, winding, files["flow_plot"])
     print(f"   the winding primitive's flow (group {winding}) -> {files['flow_plot']}", file=log)
@@ -210,16 +281,19 @@ def knot_demo(
     episode = _filmed_rollout(skill_dir, spec, eval_cfg, cfg, files["video"])
     timing["rollout"] = time.perf_counter() - step
     verdict = "tied and held" if episode.success else f"failed ({episode.failure})"
+    hand = f", {episode.hand} hand" if episode.hand else ""
+    shaped = f", the obstacle shaped {episode.obstacle_shaped} primitive(s)"
     print(
-        f"   knot: {episode.knot_name or 'none'} ({episode.knot_type}), {verdict}; "
-        f"video {files['video']}",
+        f"   knot: {episode.knot_name or 'none'} ({episode.knot_type}), {verdict}{hand}, "
+        f"{episode.winds_aimed} wind(s) aimed{shaped}; video {files['video']}",
         file=log,
     )
     timing["total"] = time.perf_counter() - clock
     report = {
         "demonstrations": demos,
-        "learned_from": [d["seed"] for d, _ in good],
-        "skill": {"folder": str(skill_dir), "groups": groups, "reference_seed": ref["seed"]},
+        "learned_from": {hand: [d["seed"] for d, _ in g] for hand, g in good.items()},
+        "skill": skills["usual"],
+        "skills": skills,
         "flow": flow,
         "scene": spec.as_dict(),
         "rollout": episode.as_dict(),
@@ -231,6 +305,25 @@ def knot_demo(
     files["report"].write_text(json.dumps(report, indent=1) + "\n")
     print(f"4. report -> {files['report']} ({timing['total']:.0f} s in all)", file=log)
     return report
+
+
+def _learn_into(good: list, folder: Path, policy: dict[str, float], force: bool) -> object:
+    """Learn a skill from the ``(summary, LightKnotResult)`` pairs ``good`` and save it, ready
+    to roll out, to ``folder``; returns the :class:`surgsim.learning.LearningResult`."""
+    from surgsim.learning import learn
+
+    learned = learn([r.demonstration for _, r in good], progress=None)
+    learned.skill.save(folder, force=force)
+    ref = good[learned.skill.reference_demo][0]
+    finish_skill(folder, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], policy)
+    return learned
+
+
+def _skill_summary(learned: object, good: list, folder: Path) -> dict[str, object]:
+    """The report's entry of a learned skill: its folder, groups and reference seed."""
+    skill = learned.skill  # type: ignore[attr-defined]
+    ref = good[skill.reference_demo][0]
+    return {"folder": str(folder), "groups": len(skill.groups), "reference_seed": ref["seed"]}
 
 
 def finish_skill(

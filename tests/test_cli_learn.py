@@ -154,6 +154,12 @@ def test_knot_demo_bad_arguments_exit_2_before_any_work(
     out = tmp_path / "out"
     assert main(["demo", "--out", str(out), "--demo-seeds", "8,x"]) == 2
     assert "--demo-seeds" in capsys.readouterr().err
+    assert main(["demo", "--out", str(out), "--mirrored-seeds", "0;1"]) == 2
+    assert "--mirrored-seeds" in capsys.readouterr().err
+    assert main(["demo", "--out", str(out), "--mirrored-seeds", "-1"]) == 2
+    assert "mirrored_seeds" in capsys.readouterr().err
+    assert main(["demo", "--scripted", "--mirrored-seeds", "1"]) == 2
+    assert "--mirrored-seeds" in capsys.readouterr().err
     assert main(["demo", "--out", str(out), "--workers", "0"]) == 2
     assert "workers" in capsys.readouterr().err
     assert main(["demo", "--synthetic", "--scripted"]) == 2

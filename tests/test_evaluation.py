@@ -94,6 +94,10 @@ def test_report_aggregates() -> None:
     assert d["successes"] == 2 and d["success_rate"] == pytest.approx(0.4)
     assert d["success_rate_with_obstacle"] == pytest.approx(0.5)
     assert d["success_rate_without_obstacle"] == pytest.approx(1 / 3)
+    assert d["obstacle_in_flow"] == 0 and d["success_rate_obstacle_in_flow"] is None
+    shaped = [dataclasses.replace(results[0], obstacle_shaped=2), *results[1:]]
+    d2 = aggregate(shaped, seed=5, workers=2, wall_seconds=10.0, settings={}).as_dict()
+    assert d2["obstacle_in_flow"] == 1 and d2["success_rate_obstacle_in_flow"] == 1.0
     assert d["knot_types"] == {"square": 3, "granny": 1, "unknot": 1}
     assert d["failures"] == {"no_knot": 1, "wrong_knot": 1, "not_held": 1}
     assert d["slip_mm"]["max"] == pytest.approx(0.8)
@@ -311,6 +315,20 @@ def test_the_demo_films_the_endoscope_pair_above_the_overview(small_skill, tmp_p
     assert sum(1 for _ in frames) == pytest.approx(6, abs=1)
     with pytest.raises(SurgsimError, match="divisor of 30"):
         KnotDemoConfig(video_fps=20)
+    with pytest.raises(SurgsimError, match="aim_winds"):
+        KnotDemoConfig(aim_winds=-0.001)
+
+
+def test_the_demo_writes_each_hand_where_the_skill_loads_it(tmp_path) -> None:
+    from surgsim.pipeline import KnotDemoConfig, output_files
+
+    both = output_files(tmp_path, KnotDemoConfig(demo_seeds=(3,), mirrored_seeds=(4,)))
+    assert both["demo_3"] == tmp_path / "demos" / "light_3.npz"
+    assert both["demo_mirrored_4"] == tmp_path / "demos" / "light_mirrored_4.npz"
+    # The mirrored skill sits inside the usual one, where its by_fall.json names it.
+    assert both["mirrored_skill"].parent == both["skill"].parent / "mirrored"
+    one = output_files(tmp_path, KnotDemoConfig(mirrored_seeds=()))
+    assert "mirrored_skill" not in one and not any(k.startswith("demo_mirrored") for k in one)
 
 
 def test_light_config_starts_the_right_gripper_offset_in_the_world() -> None:

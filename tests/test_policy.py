@@ -104,6 +104,13 @@ def test_obstacle_on_a_primitive_is_bypassed(one_shot) -> None:
     assert clearance > ball.radius, clearance
     # The base plan went through it.
     assert np.linalg.norm(path - centre, axis=1).min() < ball.radius
+    # The evaluation counts the primitives it shaped; a ball far from the plan shapes none.
+    from surgsim.evaluation.backends import _obstacle_shaped
+
+    assert _obstacle_shaped(plan) == len([s for s in hit if s.kind == "primitive"]) >= 1
+    far = Sphere(tuple(np.add(centre, (0.0, 0.0, 0.2))), 0.003)
+    assert _obstacle_shaped(policy.plan(Fixtures(obstacles=(far,)))) == 0
+    assert _obstacle_shaped(base) == 0
 
 
 def test_start_pose_is_where_the_plan_begins(one_shot) -> None:

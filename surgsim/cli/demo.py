@@ -44,7 +44,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--demo-seeds",
         default=None,
-        help="seeds of the scripted demonstrations, comma-separated (12,13: seeds that tie)",
+        help="seeds of the scripted demonstrations, comma-separated (0,1: seeds that tie)",
+    )
+    parser.add_argument(
+        "--mirrored-seeds",
+        default=None,
+        help="seeds of the mirrored hand's demonstrations, comma-separated ('' for none; 0,1)",
     )
     parser.add_argument(
         "--scene-seed",
@@ -83,8 +88,8 @@ def run(args: argparse.Namespace) -> int:
     if args.scripted and args.synthetic:
         raise SurgsimError("--scripted and --synthetic: choose one")
     # Options of one mode given in another are refused, not ignored.
-    knot_only = {"--demo-seeds": args.demo_seeds, "--scene-seed": args.scene_seed,
-                 "--workers": args.workers}  # fmt: skip
+    knot_only = {"--demo-seeds": args.demo_seeds, "--mirrored-seeds": args.mirrored_seeds,
+                 "--scene-seed": args.scene_seed, "--workers": args.workers}  # fmt: skip
     misplaced = [name for name, v in knot_only.items() if v is not None]
     if (args.scripted or args.synthetic) and misplaced:
         raise SurgsimError(f"{misplaced[0]}: only for the knot demo (without --synthetic)")
@@ -218,16 +223,20 @@ def _run_knot(args: argparse.Namespace) -> int:
     from surgsim.pipeline import KnotDemoConfig, knot_demo
 
     defaults = KnotDemoConfig()
-    seeds = defaults.demo_seeds
-    if args.demo_seeds is not None:
+
+    def seeds(option: str, value: str | None, default: tuple[int, ...]) -> tuple[int, ...]:
+        if value is None:
+            return default
         try:
-            seeds = tuple(int(s) for s in args.demo_seeds.split(",") if s.strip())
+            return tuple(int(s) for s in value.split(",") if s.strip())
         except ValueError:
             raise SurgsimError(
-                f"--demo-seeds: expected comma-separated integers, got {args.demo_seeds!r}"
+                f"{option}: expected comma-separated integers, got {value!r}"
             ) from None
+
     config = KnotDemoConfig(
-        demo_seeds=seeds,
+        demo_seeds=seeds("--demo-seeds", args.demo_seeds, defaults.demo_seeds),
+        mirrored_seeds=seeds("--mirrored-seeds", args.mirrored_seeds, defaults.mirrored_seeds),
         scene_seed=defaults.scene_seed if args.scene_seed is None else args.scene_seed,
         workers=defaults.workers if args.workers is None else args.workers,
     )

@@ -163,6 +163,10 @@ def _fmt(stats: dict, unit: str) -> str:
     return f"mean {stats['mean']:.3g} {unit}, median {stats['median']:.3g}, max {stats['max']:.3g}"
 
 
+def _tied(results: list[dict]) -> str:
+    return f"{sum(r['success'] for r in results)}/{len(results)}"
+
+
 def _text(s: dict) -> str:
     from surgsim.evaluation.report import FALL_BAND
 
@@ -191,6 +195,14 @@ def _text(s: dict) -> str:
             for b in s["success_by_fall"]
         ),
     ]
+    with_ball = [r for r in s["results"] if r["obstacle"]]
+    if with_ball:
+        in_way = [r for r in with_ball if r["obstacle_shaped"]]
+        without = [r for r in s["results"] if not r["obstacle"]]
+        lines.append(
+            f"with an obstacle {_tied(with_ball)}, without {_tied(without)}; in a primitive's "
+            f"flow (solved around it) {_tied(in_way)}"
+        )
     if s["success_by_hand"]:
         lines.append(
             "by hand: "

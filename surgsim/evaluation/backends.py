@@ -186,7 +186,15 @@ def run_robot(
     score = score_suture(
         model, data, start.scene.suture, knot=knot, security=security, safety=monitor
     )
-    return _scored(spec, score, config, run.duration, clock)
+    result = _scored(spec, score, config, run.duration, clock)
+    return dataclasses.replace(result, obstacle_shaped=_obstacle_shaped(plan))
+
+
+def _obstacle_shaped(plan: object) -> int:
+    """Primitives of ``plan`` whose flow was solved around an obstacle (a ReplayPolicy's plan
+    has no flow: 0)."""
+    segments = getattr(plan, "segments", ())
+    return sum(1 for seg in segments if seg.kind == "primitive" and seg.obstacle_cells > 0)
 
 
 def _unstable(data: mujoco.MjData) -> str:
@@ -314,4 +322,6 @@ def run_light(
         knot = KnotScoreConfig(use_topoly=config.use_topoly)
         score = score_suture(model, data, scene.suture, knot=knot, security=security)
         result = _scored(spec, score, config, run.steps * model.opt.timestep, clock)
-    return dataclasses.replace(result, hand=hand, winds_aimed=aimed)
+    return dataclasses.replace(
+        result, hand=hand, winds_aimed=aimed, obstacle_shaped=_obstacle_shaped(plan)
+    )

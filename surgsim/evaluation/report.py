@@ -96,6 +96,10 @@ class EvalReport:
             "success_rate_ci95": [lo, hi],
             "success_rate_with_obstacle": _rate(with_obstacle),
             "success_rate_without_obstacle": _rate(without),
+            # Half the scenes have a ball, but it lies near few plans: those with a primitive
+            # whose flow was solved around it are the test of the flow's detour.
+            "obstacle_in_flow": sum(1 for e in with_obstacle if e.obstacle_shaped),
+            "success_rate_obstacle_in_flow": _rate([e for e in with_obstacle if e.obstacle_shaped]),
             "knot_types": dict(Counter(e.knot_name or "none" for e in eps).most_common()),
             "slip_mm": _mm(_stats([e.slip for e in eps])),
             "loop_length_mm": _mm(_stats([e.loop_length for e in eps])),

@@ -46,6 +46,9 @@ class EpisodeResult:
         hand: with a skill of each hand (``by_fall.json``), the one rolled out, ``"usual"`` or
             ``"mirrored"``; "" for a skill of one.
         winds_aimed: winds moved onto the strand seen (``PolicyConfig.aim_winds``); 0 open loop.
+        obstacle_shaped: primitives of the plan whose flow the obstacle shaped (it cut the
+            primitive's raster, so the flow was solved around it); 0 where the obstacle was
+            nowhere near the plan, or with no obstacle or a replayed demonstration.
     """
 
     index: int
@@ -66,6 +69,7 @@ class EpisodeResult:
     wall_seconds: float
     hand: str = ""
     winds_aimed: int = 0
+    obstacle_shaped: int = 0
 
     def as_dict(self) -> dict[str, object]:
         """JSON-serialisable fields (NaN as ``None``)."""
