@@ -197,7 +197,9 @@ def knot_demo(
     cfg = config or KnotDemoConfig()
     log = log or sys.stdout
     files = output_files(out, cfg)
-    existing = [str(p) for p in files.values() if p.exists()]
+    # An old by_fall.json would roll an old mirrored skill out: it counts as earlier output.
+    by_fall = files["skill"].parent / BY_FALL_NAME
+    existing = [str(p) for p in [*files.values(), by_fall] if p.exists()]
     if existing and not force:
         raise SurgsimError(
             f"--out: {out} already holds demo output ({existing[0]}, ...); pass --force"
@@ -239,26 +241,22 @@ def knot_demo(
     print(f"2. learning the skill from the {len(good['usual'])} that tied and held ...", file=log)
     policy = {**KNOT_POLICY, "aim_winds": float(cfg.aim_winds)}
     skill_dir = files["skill"].parent
-    learned = _learn_into(good["usual"], skill_dir, policy, force)
+    learned, summary = _learn_into(good["usual"], skill_dir, policy, force)
     plot_learning(learned, files["learning_plot"], demo=learned.skill.reference_demo, force=force)
     groups = len(learned.skill.groups)
     print(f"   {groups} primitive groups -> {skill_dir}/, plot {files['learning_plot']}", file=log)
-    skills = {"usual": _skill_summary(learned, good["usual"], skill_dir)}
-    by_fall = skill_dir / BY_FALL_NAME
+    skills = {"usual": summary}
     if good["mirrored"]:
         mirrored_dir = skill_dir / "mirrored"
-        learned_m = _learn_into(good["mirrored"], mirrored_dir, policy, force)
+        _, skills["mirrored"] = _learn_into(good["mirrored"], mirrored_dir, policy, force)
         by_fall.write_text(json.dumps({"mirrored": "mirrored"}, indent=1) + "\n")
-        skills["mirrored"] = _skill_summary(learned_m, good["mirrored"], mirrored_dir)
         print(
             f"   the mirrored hand's skill, from the {len(good['mirrored'])} of its demonstrations "
-            f"that tied and held ({len(learned_m.skill.groups)} groups) -> {mirrored_dir}/",
+            f"that tied and held ({skills['mirrored']['groups']} groups) -> {mirrored_dir}/",
             file=log,
         )
     elif by_fall.exists():
-        # Earlier output (overwritten with --force) of a run with the mirrored hand: without
-        # this run's mirrored skill its by_fall.json would roll an old one out.
-        by_fall.unlink()
+        by_fall.unlink()  # earlier output, overwritten with --force: no mirrored skill this time
     if cfg.mirrored_seeds and not good["mirrored"]:
         print(
             "   no mirrored-hand demonstration tied and held: the usual hand ties everywhere",
@@ -307,23 +305,24 @@ def knot_demo(
     return report
 
 
-def _learn_into(good: list, folder: Path, policy: dict[str, float], force: bool) -> object:
+def _learn_into(
+    good: list, folder: Path, policy: dict[str, float], force: bool
+) -> tuple[object, dict[str, object]]:
     """Learn a skill from the ``(summary, LightKnotResult)`` pairs ``good`` and save it, ready
-    to roll out, to ``folder``; returns the :class:`surgsim.learning.LearningResult`."""
+    to roll out, to ``folder``. Returns the :class:`surgsim.learning.LearningResult` and the
+    report's entry of the skill (its folder, groups and reference seed)."""
     from surgsim.learning import learn
 
     learned = learn([r.demonstration for _, r in good], progress=None)
     learned.skill.save(folder, force=force)
     ref = good[learned.skill.reference_demo][0]
     finish_skill(folder, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], policy)
-    return learned
-
-
-def _skill_summary(learned: object, good: list, folder: Path) -> dict[str, object]:
-    """The report's entry of a learned skill: its folder, groups and reference seed."""
-    skill = learned.skill  # type: ignore[attr-defined]
-    ref = good[skill.reference_demo][0]
-    return {"folder": str(folder), "groups": len(skill.groups), "reference_seed": ref["seed"]}
+    entry = {
+        "folder": str(folder),
+        "groups": len(learned.skill.groups),
+        "reference_seed": ref["seed"],
+    }
+    return learned, entry
 
 
 def finish_skill(

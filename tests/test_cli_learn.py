@@ -177,3 +177,10 @@ def test_knot_demo_bad_arguments_exit_2_before_any_work(
     assert main(["demo", "--out", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
     assert (out / "demo.json").read_text() == "{}"
+    # So is a skill folder's by_fall.json, which would roll out an old mirrored skill.
+    other = tmp_path / "other"
+    (other / "skill").mkdir(parents=True)
+    (other / "skill" / "by_fall.json").write_text('{"mirrored": "mine"}')
+    assert main(["demo", "--out", str(other)]) == 2
+    assert "by_fall.json" in capsys.readouterr().err
+    assert (other / "skill" / "by_fall.json").read_text() == '{"mirrored": "mine"}'
