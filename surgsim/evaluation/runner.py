@@ -61,14 +61,19 @@ def load_policy(
     return HandByFallPolicy(usual, mirrored, band)
 
 
-def _by_fall_file(path: Path) -> tuple[Path, float]:
-    """The mirrored skill's folder and the band of a skill folder's ``by_fall.json``."""
+def _read_json(path: Path) -> object:
+    """The JSON value in ``path``; a SurgsimError naming it when unreadable."""
     import json
 
     try:
-        values = json.loads(path.read_text())
+        return json.loads(path.read_text())
     except (OSError, json.JSONDecodeError) as exc:
         raise SurgsimError(f"{path}: not a readable JSON file ({exc})") from None
+
+
+def _by_fall_file(path: Path) -> tuple[Path, float]:
+    """The mirrored skill's folder and the band of a skill folder's ``by_fall.json``."""
+    values = _read_json(path)
     if (
         not isinstance(values, dict)
         or not isinstance(values.get("mirrored"), str)
@@ -127,14 +132,10 @@ def _load_one(
 def _policy_file(path: Path) -> PolicyConfig:
     """The PolicyConfig of a skill folder's ``policy.json`` (defaults when there is none)."""
     import dataclasses
-    import json
 
     if not path.is_file():
         return PolicyConfig()
-    try:
-        values = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise SurgsimError(f"{path}: not a readable JSON file ({exc})") from None
+    values = _read_json(path)
     names = {f.name for f in dataclasses.fields(PolicyConfig)} - {"flow"}
     if not isinstance(values, dict) or set(values) - names:
         unknown = sorted(set(values) - names) if isinstance(values, dict) else values

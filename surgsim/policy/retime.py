@@ -16,10 +16,29 @@ __all__ = [
     "interp_monotone",
     "isotonic",
     "limit_speed",
+    "min_jerk",
+    "moving_average",
+    "odd_samples",
     "path_progress",
     "path_progress_fit",
     "strictly_increasing",
 ]
+
+
+def min_jerk(s: NDArray) -> NDArray[np.float64]:
+    """The minimum-jerk profile 10 s^3 - 15 s^4 + 6 s^5 of progress ``s`` (n,) in [0, 1]."""
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
+
+
+def odd_samples(samples: float) -> int:
+    """The odd number of samples nearest ``samples`` (at least 1): a centred window's length."""
+    return max(1, round(samples)) | 1
+
+
+def moving_average(values: NDArray, n: int) -> NDArray[np.float64]:
+    """The moving average of ``values`` (N,) over ``n`` (odd) samples, centred, the ends held
+    (edge-padded): (N,)."""
+    return np.convolve(np.pad(values, n // 2, mode="edge"), np.full(n, 1.0 / n), "valid")
 
 
 def interp_monotone(x: NDArray, xp: NDArray, fp: NDArray) -> NDArray:

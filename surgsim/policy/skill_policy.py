@@ -50,6 +50,9 @@ from surgsim.policy.retime import (
     farthest,
     interp_monotone,
     limit_speed,
+    min_jerk,
+    moving_average,
+    odd_samples,
     path_progress,
     path_progress_fit,
 )
@@ -125,10 +128,6 @@ class _Piece(NamedTuple):
 
 #: Chunks with a chord shorter than this (m) are eased along by time, not by their recording.
 _MIN_CHORD = 0.003
-
-
-def _min_jerk(s: NDArray[np.float64]) -> NDArray[np.float64]:
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
 
 
 def _translation(delta: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -479,7 +478,7 @@ class SkillPolicy:
         n = max(2, int(np.ceil(span * self.config.rate_hz)) + 1)
         s = np.linspace(0.0, 1.0, n)
         t_demo = td[0] + s * (td[1] - td[0])
-        ease = _min_jerk(s)
+        ease = min_jerk(s)
         pos = a + ease[:, None] * (b - a)
         if self.reference is not None:
             # The reference demonstration at full rate (smoothed over a tremor period).
@@ -536,12 +535,10 @@ class SkillPolicy:
             return np.column_stack([np.interp(t, hist.t, hist.position[:, k]) for k in range(3)])
         if arm not in self._smoothed:
             tr = self.reference.arms[arm]
-            window = max(1, round(0.1 / max(float(np.median(np.diff(tr.t))), 1e-6))) | 1
-            kernel = np.full(window, 1.0 / window)
-            self._smoothed[arm] = np.column_stack([
-                np.convolve(np.pad(tr.position[:, k], window // 2, mode="edge"), kernel, "valid")
-                for k in range(3)
-            ])  # fmt: skip
+            window = odd_samples(0.1 / max(float(np.median(np.diff(tr.t))), 1e-6))
+            self._smoothed[arm] = np.column_stack(
+                [moving_average(tr.position[:, k], window) for k in range(3)]
+            )
         tr, pos = self.reference.arms[arm], self._smoothed[arm]
         return np.column_stack([np.interp(t, tr.t, pos[:, k]) for k in range(3)])
 

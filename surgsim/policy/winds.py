@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from surgsim.demonstration import ArmTrack
 from surgsim.errors import SurgsimError
+from surgsim.policy.retime import min_jerk, moving_average, odd_samples
 
 __all__ = ["Wind", "aimed", "find_winds"]
 
@@ -89,16 +90,6 @@ def _circle(pts: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64], flo
     return centre, axis, float(np.sqrt(max(sol[2] + sol[:2] @ sol[:2], 0.0)))
 
 
-def _odd(samples: float) -> int:
-    """The odd number of samples nearest ``samples`` (at least 1)."""
-    return max(1, round(samples)) | 1
-
-
-def _box(values: NDArray, n: int) -> NDArray[np.float64]:
-    """The moving average of ``values`` (N,) over ``n`` (odd) samples, the ends held."""
-    return np.convolve(np.pad(values, n // 2, mode="edge"), np.full(n, 1.0 / n), "valid")
-
-
 def find_winds(
     track: ArmTrack,
     *,
@@ -144,7 +135,7 @@ def find_winds(
     dt = max(float(np.median(np.diff(t))), 1e-9)
     # Positions averaged over one tremor period (0.1 s; 8-12 Hz in the scripted and human
     # hands): a tremor's 0.3-0.6 mm would otherwise throw single samples off the circle.
-    pos = np.column_stack([_box(raw[:, j], _odd(0.1 / dt)) for j in range(3)])
+    pos = np.column_stack([moving_average(raw[:, j], odd_samples(0.1 / dt)) for j in range(3)])
     sub = np.arange(0, len(t), step)
     sweep, radius, spread = _window_sweeps(t[sub], pos[sub], window)
     hit = (sweep >= min_sweep) & (radius >= lo) & (radius <= hi) & (spread <= max_spread)
@@ -175,8 +166,8 @@ def find_winds(
         # the earliest after it over which the angle changes less than ``turn_tolerance`` for
         # 0.2 s (the presented tip's dwell, the wound tip's); without one, from the lowest
         # angle before the middle to the highest after it.
-        k = _odd(0.2 / dt)
-        smooth = _box(ang, k)
+        k = odd_samples(0.2 / dt)
+        smooth = moving_average(ang, k)
         at = mid - first
         turned = smooth if smooth[-1] >= smooth[0] else -smooth
         start, end = first + int(np.argmin(turned[: at + 1])), first + at
@@ -194,10 +185,6 @@ def find_winds(
             continue  # circles about the window's centroid, but not about its fitted circle
         winds.append(Wind(start, end, last, centre, axis, r, turns))
     return winds
-
-
-def _min_jerk(s: NDArray) -> NDArray[np.float64]:
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
 
 
 def aimed(track: ArmTrack, wind: Wind, shift: NDArray, ease_out: float = 3.0) -> ArmTrack:
@@ -223,9 +210,9 @@ def aimed(track: ArmTrack, wind: Wind, shift: NDArray, ease_out: float = 3.0) ->
     e2 = np.cross(wind.axis, e1)
     ang = np.unwrap(np.arctan2(flat @ e2, flat @ e1))
     turned = np.maximum.accumulate(np.abs(ang - ang[0]))
-    weight[span] = _min_jerk(np.clip(turned / (0.5 * np.pi), 0.0, 1.0))
+    weight[span] = min_jerk(np.clip(turned / (0.5 * np.pi), 0.0, 1.0))
     after = t > t[wind.leave]
     gone = (t[after] - t[wind.leave]) / ease_out
-    weight[after] = weight[wind.leave] * (1.0 - _min_jerk(np.clip(gone, 0.0, 1.0)))
+    weight[after] = weight[wind.leave] * (1.0 - min_jerk(np.clip(gone, 0.0, 1.0)))
     moved = pos + weight[:, None] * delta
     return ArmTrack(track.t.copy(), moved, track.orientation.copy(), track.gripper.copy())
