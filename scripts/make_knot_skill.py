@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 import shlex
@@ -130,15 +131,26 @@ def _record(args: argparse.Namespace, log: list[str]) -> dict:
     }
 
 
-def _finish_skill(folder: Path, demos: list[dict]) -> dict:
+def _finish_skill(folder: Path, demos: list[dict], policy: dict[str, float]) -> dict:
     """Make a learned skill folder rollout-ready (:func:`surgsim.pipeline.finish_skill`: the
     reference demonstration and its stitch pose) and add the policy parameters."""
     from surgsim.pipeline import finish_skill
 
     skill = json.loads((folder / "skill.json").read_text())
     ref = demos[int(skill["reference_demo"])]
-    finish_skill(folder, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], KNOT_POLICY)
+    finish_skill(folder, Path(ref["file"]), ref["tissue_pos"], ref["tissue_quat"], policy)
     return ref
+
+
+def _policy(args: argparse.Namespace) -> dict[str, float]:
+    """``policy.json`` of both skills: :data:`KNOT_POLICY`, with the closed loop's fields where
+    asked for (left out at 0, the PolicyConfig defaults, so the file stays as before)."""
+    policy: dict[str, float] = dict(KNOT_POLICY)
+    if args.aim_winds:
+        policy["aim_winds"] = args.aim_winds / 1000.0
+    if args.retry_throws:
+        policy["retry_throws"] = args.retry_throws
+    return policy
 
 
 #: ``surgsim eval`` flags of the scene families: ``issue``, the evaluation's defaults (stitch
@@ -268,16 +280,37 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         help="learn the one-shot skill from this recorded seed (default: the first that tied)",
     )
+    parser.add_argument(
+        "--aim-winds",
+        type=float,
+        default=0.0,
+        metavar="MM",
+        help="policy.json aim_winds: each wind aimed at the strand seen up to MM mm (0: open "
+        "loop; skills/knot: 12)",
+    )
+    parser.add_argument(
+        "--retry-throws",
+        type=int,
+        default=0,
+        metavar="N",
+        help="policy.json retry_throws: a throw not caught run back and made again up to N "
+        "times (0; skills/knot: 3)",
+    )
     parser.add_argument("--force", action="store_true", help="overwrite OUT and WORK")
     args = parser.parse_args(argv)
-    for name, least in (("episodes", 1), ("tries", 1), ("first", 0)):
+    for name, least in (("episodes", 1), ("tries", 1), ("first", 0), ("retry_throws", 0)):
         if getattr(args, name) < least:
-            parser.error(f"--{name}: expected >= {least}, got {getattr(args, name)}")
+            parser.error(
+                f"--{name.replace('_', '-')}: expected >= {least}, got {getattr(args, name)}"
+            )
     try:  # refused here, with the option's name, before anything is recorded
         lift_swing_from_mm(args.lift_swing, 2)  # the square knot's two throws
         needle_lay_from_mm(args.needle_lay)
     except SurgsimError as exc:
         parser.error(str(exc))
+    if not (math.isfinite(args.aim_winds) and args.aim_winds >= 0):
+        parser.error(f"--aim-winds: expected a distance >= 0 (mm), got {args.aim_winds}")
+    policy = _policy(args)
     last = args.first + args.episodes - 1
     if args.one_shot_seed is not None and not args.first <= args.one_shot_seed <= last:
         parser.error(f"--one-shot-seed: expected a recorded seed, {args.first}..{last}")
@@ -304,11 +337,11 @@ def main(argv: list[str] | None = None) -> int:
             f"that tied and held, {[e['seed'] for e in good]}"
         )
     _surgsim(["learn", chosen[0]["file"], "--out", str(one_shot), "--force", *config], log)
-    one_ref = _finish_skill(one_shot, chosen)
+    one_ref = _finish_skill(one_shot, chosen, policy)
     if args.out.exists():
         shutil.rmtree(args.out)  # no stale files of an earlier skill
     _surgsim(["learn", *[e["file"] for e in good], "--out", str(args.out), "--force", *config], log)
-    ref = _finish_skill(args.out, good)
+    ref = _finish_skill(args.out, good, policy)
     checks: dict[str, dict] = {}
     work = args.work
     if not args.no_checks:
@@ -336,7 +369,7 @@ def main(argv: list[str] | None = None) -> int:
             cmd = _eval(folder, n, args.eval_seed, family, replay)
             cache = work / f"eval_{k}_{family}_{n}_{args.eval_seed}_{_identity(folder)}.json"
             evals[name] = _step(cmd, log, cache, args.reuse, None)
-    _write_readme(args, summary, good, ref, one_ref, checks, evals, log)
+    _write_readme(args, summary, good, ref, one_ref, checks, evals, log, policy)
     report = {
         "recorded": len(episodes),
         "successful_seeds": [e["seed"] for e in good],
@@ -355,7 +388,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _write_readme(
     args: argparse.Namespace, summary: dict, good: list[dict], ref: dict, one_ref: dict,
-    checks: dict[str, dict], evals: dict[str, dict], log: list[str],
+    checks: dict[str, dict], evals: dict[str, dict], log: list[str], policy: dict[str, float],
 ) -> None:  # fmt: skip
     recorded = [e["seed"] for e in summary["per_episode"]]
     seeds = f"{min(recorded)}..{max(recorded)}" if len(recorded) > 1 else str(recorded[0])
@@ -383,7 +416,7 @@ def _write_readme(
         f"- Learned from those {len(good)} (seeds {', '.join(str(e['seed']) for e in good)}) "
         f"with `surgsim learn` ({'default LearningConfig' if args.config is None else args.config}"
         f"); the policy replays the sequence of seed {ref['seed']}, whose plan is "
-        f"`reference.npz` and stitch pose `fixtures.json`; `policy.json` = {KNOT_POLICY}.",
+        f"`reference.npz` and stitch pose `fixtures.json`; `policy.json` = {policy}.",
         f"- The one-shot skill (`{args.work / 'one_shot'}`, not shipped) is learned from seed "
         f"{one_ref['seed']} alone.",
         "",

@@ -15,7 +15,8 @@ grippers; the robots cannot tie the scripted knot through the ribcage ports yet)
 3. the skill is instantiated through the flow (:class:`surgsim.policy.SkillPolicy`) in a new
    randomised scene with an obstacle near the tissue (:func:`surgsim.evaluation.draw_episode`),
    with the hand the tissue's fall line calls for, its winds aimed at the long end
-   (``aim_winds``), and rolled out (:func:`surgsim.evaluation.run_episode`), filmed from the
+   (``aim_winds``) and each throw that has not caught made again (``retry_throws``), and
+   rolled out (:func:`surgsim.evaluation.run_episode`), filmed from the
    stereo endoscope and the overview camera, and scored (knot type, the pull test,
    tightness);
 4. plots: the demonstrations with their significant points and primitives (paper Fig. 5) and
@@ -79,6 +80,9 @@ class KnotDemoConfig:
         aim_winds: :attr:`surgsim.policy.PolicyConfig.aim_winds` of both skills (m; each
             wind aimed at the long end seen as it begins, moved at most this far; 0: open
             loop).
+        retry_throws: :attr:`surgsim.policy.PolicyConfig.retry_throws` of both skills (each
+            throw that has not caught once drawn run back and made again, up to this many
+            times; 0: each throw once).
         scene_seed: seed of the new randomised scene the learned skill is rolled out in.
         workers: processes recording the demonstrations in parallel.
         video_fps: frames per second of the video, a divisor of 30 (episodes are filmed at 30
@@ -89,6 +93,7 @@ class KnotDemoConfig:
     demo_seeds: tuple[int, ...] = (0, 1)
     mirrored_seeds: tuple[int, ...] = (0, 1)
     aim_winds: float = 0.012
+    retry_throws: int = 3
     scene_seed: int = 1
     workers: int = 2
     video_fps: int = 15
@@ -106,6 +111,11 @@ class KnotDemoConfig:
         if not (np.isfinite(self.aim_winds) and self.aim_winds >= 0):
             raise SurgsimError(
                 f"KnotDemoConfig.aim_winds: expected a distance >= 0 (m), got {self.aim_winds!r}"
+            )
+        retries = self.retry_throws
+        if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+            raise SurgsimError(
+                f"KnotDemoConfig.retry_throws: expected a whole number >= 0, got {retries!r}"
             )
         if self.scene_seed < 0:
             raise SurgsimError(f"KnotDemoConfig.scene_seed: expected >= 0, got {self.scene_seed}")
@@ -239,7 +249,11 @@ def knot_demo(
 
     step = time.perf_counter()
     print(f"2. learning the skill from the {len(good['usual'])} that tied and held ...", file=log)
-    policy = {**KNOT_POLICY, "aim_winds": float(cfg.aim_winds)}
+    policy = {
+        **KNOT_POLICY,
+        "aim_winds": float(cfg.aim_winds),
+        "retry_throws": int(cfg.retry_throws),
+    }
     skill_dir = files["skill"].parent
     learned, summary = _learn_into(good["usual"], skill_dir, policy, force)
     plot_learning(learned, files["learning_plot"], demo=learned.skill.reference_demo, force=force)
@@ -281,6 +295,8 @@ def knot_demo(
     verdict = "tied and held" if episode.success else f"failed ({episode.failure})"
     hand = f", {episode.hand} hand" if episode.hand else ""
     shaped = f", the obstacle shaped {episode.obstacle_shaped} primitive(s)"
+    if episode.throws_retried:
+        shaped += f", {episode.throws_retried} throw(s) made again"
     print(
         f"   knot: {episode.knot_name or 'none'} ({episode.knot_type}), {verdict}{hand}, "
         f"{episode.winds_aimed} wind(s) aimed{shaped}; video {files['video']}",

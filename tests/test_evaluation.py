@@ -317,6 +317,9 @@ def test_the_demo_films_the_endoscope_pair_above_the_overview(small_skill, tmp_p
         KnotDemoConfig(video_fps=20)
     with pytest.raises(SurgsimError, match="aim_winds"):
         KnotDemoConfig(aim_winds=-0.001)
+    for bad in (-1, 1.5, True):
+        with pytest.raises(SurgsimError, match="retry_throws"):
+            KnotDemoConfig(retry_throws=bad)  # type: ignore[arg-type]
 
 
 def test_the_demo_writes_each_hand_where_the_skill_loads_it(tmp_path) -> None:
@@ -489,3 +492,37 @@ def test_report_counts_successes_by_hand_and_the_winds_aimed() -> None:
     assert out["results"][1]["hand"] == "mirrored" and out["results"][0]["winds_aimed"] == 2
     one = aggregate([_result(0, "square", True)], 0, 1, 1.0, {}).as_dict()
     assert one["success_by_hand"] == {} and one["winds_aimed"] == 0
+
+
+def test_report_counts_the_throws_made_again() -> None:
+    """Throws run back and made again are summed, and the episodes with one counted with how
+    many of them tied; the text report gives the line only where there were any."""
+    from surgsim.cli.eval import _text
+
+    results = [
+        dataclasses.replace(_result(0, "square", True), throws_retried=2),
+        dataclasses.replace(_result(1, "half knot", True), throws_retried=1),
+        _result(2, "square", True),
+    ]
+    out = aggregate(results, 0, 1, 1.0, {"skill": "k"}).as_dict()
+    assert out["throws_retried"] == 3 and out["episodes_retried"] == 2
+    assert out["success_rate_retried"] == 0.5
+    assert out["results"][0]["throws_retried"] == 2
+    assert "throws made again (not caught once drawn): 3 in 2 episode(s), which tied 1/2" in (
+        _text(out)
+    )
+    none = aggregate([_result(0, "square", True)], 0, 1, 1.0, {"skill": "k"}).as_dict()
+    assert none["throws_retried"] == 0 and none["success_rate_retried"] is None
+    assert "made again" not in _text(none)
+
+
+def test_the_robot_backend_refuses_the_closed_loop(small_skill) -> None:
+    """Aiming and throws made again run in the light scene only: the robot backend says so
+    (a failed episode with the cause, not a crash)."""
+    from surgsim.evaluation import run_episode
+    from surgsim.policy import PolicyConfig
+
+    folder, _, _ = small_skill
+    for cfg in (PolicyConfig(aim_winds=0.01), PolicyConfig(retry_throws=1)):
+        r = run_episode(folder, 0, 0, EvalConfig(backend="robot"), policy=cfg)
+        assert r.failure == "plan" and "light backend only" in r.message

@@ -113,6 +113,37 @@ def test_a_one_shot_seed_outside_the_recorded_seeds_is_refused(
     assert not (tmp_path / "work").exists()
 
 
+def test_the_closed_loop_fields_go_into_both_skills_policy_json(script, tmp_path: Path) -> None:
+    """``--aim-winds 12 --retry-throws 3`` writes what ``skills/knot``'s ``policy.json`` holds
+    (read back by load_policy); without them the file is KNOT_POLICY alone (test above)."""
+    from surgsim.evaluation import load_policy
+
+    _recorded(tmp_path / "work", {0: True, 1: True})
+    argv = [*_args(tmp_path, 1), "--aim-winds", "12", "--retry-throws", "3"]
+    assert script.main(argv) == 0
+    for folder in (tmp_path / "out", tmp_path / "work" / "one_shot"):
+        written = json.loads((folder / "policy.json").read_text())
+        assert written == {"max_deviation": 0.0005, "aim_winds": 0.012, "retry_throws": 3}
+        cfg = load_policy(folder).config
+        assert cfg.aim_winds == 0.012 and cfg.retry_throws == 3
+    shipped = json.loads((SKILLS / "knot" / "policy.json").read_text())
+    assert shipped == written
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "message"),
+    [("--aim-winds", "-1", "--aim-winds: expected a distance >= 0"),
+     ("--retry-throws", "-1", "--retry-throws: expected >= 0")],
+)  # fmt: skip
+def test_bad_closed_loop_options_are_refused(
+    script, tmp_path: Path, capsys: pytest.CaptureFixture[str], flag: str, value: str, message: str
+) -> None:
+    with pytest.raises(SystemExit) as exc:
+        script.main([*_args(tmp_path, 1), flag, value])
+    assert exc.value.code == 2 and message in capsys.readouterr().err
+    assert not (tmp_path / "work").exists()
+
+
 def _stop_at_recording(script, monkeypatch: pytest.MonkeyPatch) -> list[list[str]]:
     """Make the script's ``surgsim`` calls raise ``RuntimeError("would record")``; returns the
     list their arguments are appended to."""

@@ -23,6 +23,7 @@ def knot():
     for hand in (policy.usual, policy.mirrored):
         assert isinstance(hand, SkillPolicy) and hand.reference is not None
         assert hand.config.aim_winds == 0.012  # both roll out closed loop
+        assert hand.config.retry_throws == 3  # and make a throw not caught again
     return policy
 
 

@@ -116,3 +116,9 @@ def test_aimed_refuses_bad_shift() -> None:
 def test_policy_config_refuses_bad_aim(bad: float) -> None:
     with pytest.raises(SurgsimError, match="aim_winds"):
         PolicyConfig(aim_winds=bad)
+
+
+@pytest.mark.parametrize("bad", [-1, 1.5, True, "2"])
+def test_policy_config_refuses_bad_retry_throws(bad: object) -> None:
+    with pytest.raises(SurgsimError, match="retry_throws"):
+        PolicyConfig(retry_throws=bad)  # type: ignore[arg-type]

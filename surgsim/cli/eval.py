@@ -212,6 +212,12 @@ def _text(s: dict) -> str:
         )
     if s["winds_aimed"]:
         lines.append(f"winds aimed at the strand seen: {s['winds_aimed']}")
+    if s["throws_retried"]:
+        again = [r for r in s["results"] if r["throws_retried"]]
+        lines.append(
+            f"throws made again (not caught once drawn): {s['throws_retried']} in "
+            f"{len(again)} episode(s), which tied {_tied(again)}"
+        )
     lines += [
         f"{s['episodes_per_second']:.3g} episodes/s with {s['workers']} worker(s), "
         f"{s['wall_seconds']:.0f} s",

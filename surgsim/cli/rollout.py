@@ -145,6 +145,11 @@ def run(args: argparse.Namespace) -> int:
             f"knot: {r.knot_name or 'none'} {r.knot_type}, held {r.held}, "
             f"slack {1e3 * r.slack:.1f} mm, {r.wall_seconds:.0f} s wall"
         )
+        if r.winds_aimed or r.throws_retried:
+            print(
+                f"closed loop: {r.winds_aimed} wind(s) aimed, {r.throws_retried} throw(s) "
+                "made again"
+            )
         if args.video is not None:
             print(f"video: {args.video}")
     return 0

@@ -129,10 +129,12 @@ def run_robot(
     clock = time.perf_counter()
     if isinstance(policy, HandByFallPolicy):
         policy = policy.choose(Fixtures(spec.tissue_pos, spec.tissue_quat))
-    if isinstance(policy, SkillPolicy) and policy.config.aim_winds > 0:
+    if isinstance(policy, SkillPolicy) and (
+        policy.config.aim_winds > 0 or policy.config.retry_throws > 0
+    ):
         return failed_result(
-            spec, "plan", "PolicyConfig.aim_winds (the closed loop) runs in the light backend "
-            "only; the robot backend runs plans open loop (set aim_winds 0)", clock,
+            spec, "plan", "PolicyConfig.aim_winds and retry_throws (the closed loop) run in the "
+            "light backend only; the robot backend runs plans open loop (set both 0)", clock,
         )  # fmt: skip
     obstacles = ()
     if spec.obstacle is not None:
@@ -301,15 +303,21 @@ def run_light(
         if on_frame is not None and k % every == 0:
             on_frame(model, data)
 
-    aim = policy.config.aim_winds if isinstance(policy, SkillPolicy) else 0.0
-    aimed = 0
-    if aim > 0:
-        # Closed loop: each wind aimed at the strand seen as it begins.
+    aim, retries = (
+        (policy.config.aim_winds, policy.config.retry_throws)
+        if isinstance(policy, SkillPolicy)
+        else (0.0, 0)
+    )
+    aimed = retried = 0
+    if aim > 0 or retries > 0:
+        # Closed loop: each wind aimed at the strand seen as it begins; each throw that has
+        # not caught once drawn run back and made again.
         closed = execute_aimed(
             scene, Demonstration(tracks, plan.rate_hz), np.asarray(spec.tissue_quat), aim,
-            on_step=film,
+            retries=retries, target=config.target, time_limit=config.time_limit, on_step=film,
         )  # fmt: skip
         run, aimed = closed.result, sum(a.moved for a in closed.aims)
+        retried = sum(c.retried for c in closed.checks)
     else:
         run = execute_plan(scene, Demonstration(tracks, plan.rate_hz), progress=False, on_step=film)
     for side, (pos, quat) in light_start_poses(scene).items():
@@ -323,5 +331,9 @@ def run_light(
         score = score_suture(model, data, scene.suture, knot=knot, security=security)
         result = _scored(spec, score, config, run.steps * model.opt.timestep, clock)
     return dataclasses.replace(
-        result, hand=hand, winds_aimed=aimed, obstacle_shaped=_obstacle_shaped(plan)
+        result,
+        hand=hand,
+        winds_aimed=aimed,
+        throws_retried=retried,
+        obstacle_shaped=_obstacle_shaped(plan),
     )

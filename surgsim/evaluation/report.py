@@ -113,6 +113,11 @@ class EvalReport:
             "success_by_fall": _by_fall(eps, scenes),
             "success_by_hand": _by_hand(eps),
             "winds_aimed": sum(e.winds_aimed for e in eps),
+            # Throws that had not caught once drawn, run back and made again, and how the
+            # episodes with one ended.
+            "throws_retried": sum(e.throws_retried for e in eps),
+            "episodes_retried": sum(1 for e in eps if e.throws_retried),
+            "success_rate_retried": _rate([e for e in eps if e.throws_retried]),
             "wall_seconds": self.wall_seconds,
             "episodes_per_second": self.n / self.wall_seconds if self.wall_seconds > 0 else None,
             "results": results,

@@ -46,6 +46,8 @@ class EpisodeResult:
         hand: with a skill of each hand (``by_fall.json``), the one rolled out, ``"usual"`` or
             ``"mirrored"``; "" for a skill of one.
         winds_aimed: winds moved onto the strand seen (``PolicyConfig.aim_winds``); 0 open loop.
+        throws_retried: throws that had not caught once drawn and were run back and made
+            again (``PolicyConfig.retry_throws``).
         obstacle_shaped: primitives of the plan whose flow the obstacle shaped (it cut the
             primitive's raster, so the flow was solved around it); 0 where the obstacle was
             nowhere near the plan, or with no obstacle or a replayed demonstration.
@@ -70,6 +72,7 @@ class EpisodeResult:
     hand: str = ""
     winds_aimed: int = 0
     obstacle_shaped: int = 0
+    throws_retried: int = 0
 
     def as_dict(self) -> dict[str, object]:
         """JSON-serialisable fields (NaN as ``None``)."""

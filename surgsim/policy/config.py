@@ -58,6 +58,10 @@ class PolicyConfig:
             onto the strand the other gripper holds where that is seen at most this far (m)
             off the wind circle's centre (:func:`surgsim.tasks.aiming.execute_aimed`, the
             light scene); 0 (default) runs the plan as made, open loop.
+        retry_throws: also look whether each throw caught, once drawn (the thread between
+            the jaws read as the knot it should be by then), and where it did not, run the
+            throw back and make it again, up to this many times a throw (the light scene,
+            :func:`surgsim.tasks.aiming.execute_aimed`); 0 (default) makes each throw once.
     """
 
     flow: FlowConfig = field(default_factory=FlowConfig)
@@ -75,6 +79,7 @@ class PolicyConfig:
     plane_offset: bool = True
     chunk_tolerance: float = 0.0005
     aim_winds: float = 0.0
+    retry_throws: int = 0
 
     def __post_init__(self) -> None:
         if not isinstance(self.flow, FlowConfig):
@@ -91,6 +96,13 @@ class PolicyConfig:
             ("max_speed", self.max_speed > 0, "> 0"),
             ("chunk_tolerance", self.chunk_tolerance > 0, "> 0"),
             ("aim_winds", bool(np.isfinite(self.aim_winds) and self.aim_winds >= 0), ">= 0 m"),
+            (
+                "retry_throws",
+                isinstance(self.retry_throws, int)
+                and not isinstance(self.retry_throws, bool)
+                and self.retry_throws >= 0,
+                "a whole number >= 0",
+            ),
         )
         for name, ok, expected in checks:
             if not ok:
