@@ -10,7 +10,7 @@ As the expert does, the circle is never moved lower, towards the tissue, than pl
 
 With ``retries``, it also looks whether each throw caught: :data:`CHECK_INTO_PULL` seconds
 into the pull after a wind (once its tip has left the circle) it reads the knot the thread
-between the jaws makes (:func:`surgsim.tasks.mocap.between_jaws`). Where that is not the knot
+between the jaws makes (:func:`surgsim.tasks.mocap.knot_between_jaws`). Where that is not the knot
 wanted by then (:func:`expected_reads`: a half knot after a square or granny knot's first
 throw, the target after the last), it runs the commands since the throw began backwards, the
 grippers carrying the strands back the way they came (:func:`rewind_start`), and makes the
@@ -34,9 +34,9 @@ from surgsim.sim.light import SIDES, LightScene
 from surgsim.tasks.mocap import (
     CHECK_INTO_PULL,
     ExecutionResult,
-    between_jaws,
     execute_plan,
     joined_results,
+    knot_between_jaws,
     strand_crossing,
 )
 
@@ -146,15 +146,6 @@ def _joined(
     return Demonstration(out, rate)
 
 
-def _reads(scene: LightScene) -> str:
-    from surgsim.scoring import score_knot
-
-    try:
-        return score_knot(between_jaws(scene)).name
-    except SurgsimError:  # no projection reads it
-        return ""
-
-
 def execute_aimed(
     scene: LightScene,
     plan: Demonstration,
@@ -259,7 +250,7 @@ def execute_aimed(
             check = min(wind.leave + round(CHECK_INTO_PULL * rate), len(base["left"].t) - 1)
             if not upto(check + offset):
                 return done()
-            read = _reads(scene)
+            read = knot_between_jaws(scene)
             again = read != wanted and attempt < tries
             checks.append(Check(float(run.arms["left"].t[check + offset]), wanted, read, again))
             if not again:

@@ -43,6 +43,7 @@ __all__ = [
     "grasp_vertices",
     "held_thread_vertex",
     "joined_results",
+    "knot_between_jaws",
     "light_knot_plan",
     "long_end_offset",
     "open_jaws",
@@ -370,14 +371,20 @@ def _checked_name(params: KnotParams, k: int) -> str | None:
     return None
 
 
-def _reads(scene: LightScene, name: str) -> bool:
-    """Whether the thread between the jaws reads as the knot ``name``."""
+def knot_between_jaws(scene: LightScene) -> str:
+    """The knot the thread between the jaws reads (:func:`between_jaws`, a
+    :func:`surgsim.scoring.score_knot` name), "" where no projection reads it."""
     from surgsim.scoring import score_knot
 
     try:
-        return score_knot(between_jaws(scene)).name == name
-    except SurgsimError:  # no projection reads it: not the knot wanted
-        return False
+        return score_knot(between_jaws(scene)).name
+    except SurgsimError:  # no projection reads it: not any knot wanted
+        return ""
+
+
+def _reads(scene: LightScene, name: str) -> bool:
+    """Whether the thread between the jaws reads as the knot ``name``."""
+    return knot_between_jaws(scene) == name
 
 
 def _sample_index(plan: Demonstration, t: float) -> int:
