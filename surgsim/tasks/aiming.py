@@ -125,13 +125,13 @@ def _joined(
     plan does to the bit); after a stretch run backwards, the clock goes on at the rate."""
     rate = run.rate_hz
     n = len(keep)
-    spliced = bool(np.any(np.diff(keep) != 1)) or (n > 0 and keep[0] != 0) or start != n
+    turn = np.nonzero(np.diff(keep) != 1)[0]  # where ``keep`` stops running forward
+    spliced = len(turn) > 0 or (n > 0 and keep[0] != 0) or start != n
+    cut = n if len(turn) == 0 else int(turn[0]) + 1
     out = {}
     for side in SIDES:
         a, b = run.arms[side], base[side]
         if spliced:
-            turn = np.nonzero(np.diff(keep) != 1)[0]
-            cut = n if len(turn) == 0 else int(turn[0]) + 1
             t = np.empty(n + len(b.t) - start)
             t[:cut] = a.t[keep[:cut]]
             t[cut:] = t[cut - 1] + np.arange(1, len(t) - cut + 1) / rate
